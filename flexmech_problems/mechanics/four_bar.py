@@ -50,6 +50,7 @@ from ._link import (
     too_deformed,
     without,
 )
+from .four_bar_coupled import MAX_PASSES, simulate_chunk_coupled
 from .kinematics import four_bar_assembly, four_bar_kinematics
 from .modal import propagate_fast
 from .responses import default_time_grid
@@ -87,6 +88,7 @@ def simulate_four_bar(
     rotating_frame: bool = True,
     max_step: float | None = 4e-3,
     link_properties: npt.ArrayLike | None = None,
+    coupling: str = "substructured",
 ) -> Responses:
     """Simulate flexible four-bars for a whole population of designs at once.
 
@@ -124,6 +126,14 @@ def simulate_four_bar(
         Per design (optional axis) and per link (coupler, follower): ``(rho, E, h, a)`` in
         kg/m^3, Pa, mm, mm; replaces ``rho``, ``E``, ``h``, ``a`` (design problems choose each
         link's material and section).
+    coupling : {"substructured", "coupled"}
+        ``"substructured"`` (default): coupler and follower are pinned-pinned links coupled by
+        the joint force at ``C`` (one extra pass) and a quasi-static axial motion of ``C``.
+        ``"coupled"``: the closed loop through ``C`` (:mod:`~flexmech_problems.mechanics.four_bar_coupled`):
+        ``C`` moves with both links' elongation and bending shortening, both chords follow it
+        and its acceleration loads both links at every instant, solved as a fixed point; adds
+        ``coupling_passes`` (N,), the propagations each design needed. Closer to a geometrically
+        exact code and 2-4 times the cost (``docs/validation.md``, ``benchmarks/coupled.py``).
 
     Returns
     -------
@@ -175,6 +185,7 @@ def simulate_four_bar(
     zeta = check_positive_scalar(zeta, "zeta", "-", allow_zero=True, upper=1.0)
     n_el = check_int(n_elements, "n_elements", 2, MAX_ELEMENTS, ELEMENTS_WHY)
     check_choice(initial_state, "initial_state", ("quasi-static", "undeformed"))
+    check_choice(coupling, "coupling", ("substructured", "coupled"))
     geometric_stiffness = check_bool(geometric_stiffness, "geometric_stiffness")
     rotating_frame = check_bool(rotating_frame, "rotating_frame")
     max_step = check_positive_scalar(max_step, "max_step", "s")
@@ -197,8 +208,14 @@ def simulate_four_bar(
     # centripetal softening to exceed the rod's stiffness): its row is masked below as not
     # finite, and the other rows, computed independently, are unaffected
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        parts = [_simulate_chunk(xs[i : i + _CHUNK], props[i : i + _CHUNK], grid, *opts)
+        chunk = _simulate_chunk if coupling == "substructured" else simulate_chunk_coupled
+        parts = [chunk(xs[i : i + _CHUNK], props[i : i + _CHUNK], grid, *opts)
                  for i in range(0, xs.shape[0], _CHUNK)]
+    if coupling == "coupled":  # a design whose fixed point did not settle is masked, with the reason
+        unconverged = np.concatenate([p.pop("_unconverged") for p in parts]) & valid
+        valid = valid & ~unconverged
+        reason = np.where(unconverged, "the coupled model's fixed-point iteration did not settle in "
+                          f"{MAX_PASSES} passes", reason)
     buckles = np.concatenate([p.pop("_buckles") for p in parts]) & valid
     diverges = np.concatenate([p.pop("_diverges") for p in parts]) & buckles
     assembles = valid

@@ -11,6 +11,7 @@ Rerun (last run: 8.4 min wall with the default 2 workers; ~16.8 min of CPU in to
     source /work/venv-exudyn/bin/activate        # any venv with exudyn + numpy
     python tests/data/make_exudyn_reference.py   # writes tests/data/exudyn_*.npz
     python tests/data/make_exudyn_reference.py --quick   # coarse smoke test, writes nothing
+    python tests/data/make_exudyn_reference.py --designs FB3,FB4 --jobs 1   # only these designs
 
 Options: ``--jobs N`` (parallel worker processes, default 2), ``--no-checks`` (only the
 reference runs, skip the convergence / rigid-limit / eigenvalue checks),
@@ -144,6 +145,8 @@ SLIDER_CRANK_DESIGNS = {
 FOUR_BAR_DESIGNS = {
     "FB1": [285, 100, 250, 250],             # Table I
     "FB2": [260, 80, 280, 220],
+    "FB3": [280, 140, 260, 230],             # transmission angle down to 32.5 deg (at theta2 = 0)
+    "FB4": [320, 90, 330, 260],              # long coupler (330 mm), follower 260 mm
 }
 
 # reference solver settings
@@ -556,6 +559,9 @@ def main():
     ap.add_argument("--no-checks", action="store_true")
     ap.add_argument("--quick", action="store_true", help="coarse smoke test; writes nothing")
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
+    ap.add_argument("--designs", default="",
+                    help="comma-separated design ids (e.g. FB3,FB4): run only these and merge "
+                         "their entries into the existing convergence JSON")
     opt = ap.parse_args()
 
     ref = dict(REF)
@@ -563,6 +569,12 @@ def main():
         ref = dict(n_el=8, dt=2e-5, rho_inf=0.95)
     designs = [("slider_crank", k) for k in SLIDER_CRANK_DESIGNS] + \
               [("four_bar", k) for k in FOUR_BAR_DESIGNS]
+    if opt.designs:
+        wanted = opt.designs.split(",")
+        unknown = sorted(set(wanted) - set(DESIGNS_ALL()))
+        if unknown:
+            ap.error(f"unknown design ids {unknown}; known: {sorted(DESIGNS_ALL())}")
+        designs = [d for d in designs if d[1] in wanted]
     RIGID = dict(n_el=8, dt=1e-5, rho_inf=0.8, E_factor=1e6)
 
     cases = []
@@ -634,12 +646,21 @@ def main():
             data[k + "_fine"] = v
         np.savez_compressed(os.path.join(opt.out, f"exudyn_{did}.npz"), **data)
 
-    if not opt.no_checks:
+    if not opt.no_checks and not opt.designs:
         report["eigen"] = eigen_checks()
     report["wall_time_s"] = time.time() - t_start
+    json_path = os.path.join(opt.out, "exudyn_reference_convergence.json")
+    if opt.designs and os.path.exists(json_path):
+        # a partial run adds (or replaces) its designs and keeps everything else of the file
+        with open(json_path) as fh:
+            old = json.load(fh)
+        old["designs"].update(report["designs"])
+        old.setdefault("partial_runs", []).append(dict(designs=opt.designs.split(","),
+                                                       wall_time_s=report["wall_time_s"]))
+        report = old
     txt = json.dumps(report, indent=1)
     if not opt.quick:
-        with open(os.path.join(opt.out, "exudyn_reference_convergence.json"), "w") as fh:
+        with open(json_path, "w") as fh:
             fh.write(txt + "\n")
     print(txt)
 

@@ -1,0 +1,216 @@
+"""The four-bar's closed loop coupled through joint C (``simulate_four_bar(coupling="coupled")``).
+
+The substructured model (``four_bar.py``) simulates coupler and follower as pinned-pinned links
+whose only coupling is the joint force at ``C`` (one extra pass) and a quasi-static axial motion
+of ``C``. Here the loop is closed: ``C`` moves with both links' chord changes (axial elongation
+and the second-order shortening of the bent links, ``_coupled.py``), both chords follow it as
+rigid bodies, and that motion's acceleration loads both links and the joint force at every
+instant. The joint force, the links' axial forces (hence geometric stiffness) and the joint's
+motion depend on the response, so the model is a fixed point, found by iterating exact modal
+propagations over the run until the joint's motion changes by less than ``PASS_TOLERANCE``.
+
+Measured against Exudyn and the substructured model in ``docs/validation.md``; the choice of
+formulation in ``docs/model.md``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import beam
+from ._coupled import LoopLink, chord_acceleration, chord_shortening, joint_motion
+from ._link import (
+    DIVERGENCE_SCALE,
+    at_all_nodes,
+    axial_force_coefficients,
+    buckling,
+    combine,
+    diverged,
+    end_normal_force,
+    initial_state,
+    link_coupling,
+    quadratic,
+    rate,
+    without,
+)
+from .kinematics import four_bar_kinematics
+from .modal import propagate_fast
+from .sections import rod_section
+from .stress import link_mass, link_stress
+
+__all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES"]
+
+#: the fixed-point iteration stops when the joint's elastic displacement changes by less than
+#: this fraction of its peak between two passes. It contracts by about 10 per pass on the
+#: reference designs (FB1: 0.13, 0.011, 8e-4, 7e-5), so 5 propagations reach it; the coupling
+#: itself moves the deflections by about 1 % of their range, so what is left of it is ~1e-6
+PASS_TOLERANCE = 1e-4
+#: propagations at most; a design still changing after them is masked as not converged
+MAX_PASSES = 10
+
+
+def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness,
+                           rotating_frame):
+    """Coupled four-bar for one chunk of designs; the same outputs as ``four_bar._simulate_chunk``.
+
+    Parameters are those of ``four_bar._simulate_chunk`` (designs ``x`` (N, 4) in mm, per-link
+    properties ``props`` (N, 2, 4), the internal grid and the model options); see
+    :func:`flexmech_problems.simulate_four_bar` for the outputs, plus ``coupling_passes`` (N,),
+    the number of propagations each design needed.
+    """
+    l1, l2, l3, l4 = (x[:, j] * 1e-3 for j in range(4))
+    rho = [props[:, j, 0] for j in range(2)]
+    e_mod = [props[:, j, 1] for j in range(2)]
+    h_m = [props[:, j, 2] * 1e-3 for j in range(2)]
+    sections = [rod_section(props[:, j, 2], props[:, j, 3]) for j in range(2)]
+    area = [sc[0] for sc in sections]
+    inertia = [sc[1] for sc in sections]
+    rho_a = [rho[j] * area[j] for j in range(2)]
+    h = grid.h
+    k = four_bar_kinematics(l1, l2, l3, l4, omega, grid.times[:, None])  # (n_nodes, N)
+    c3, s3, c4, s4 = k["c3"], k["s3"], k["c4"], k["s4"]
+    abx, aby = k["aB"]
+    zero = np.zeros_like(c4)
+    lengths = (l3, l4)
+    rigid = [dict(t0=-abx * s3 + aby * c3, t1=k["al3"] * l3, a0=abx * c3 + aby * s3, a1=-(k["w3"] ** 2) * l3),
+             dict(t0=zero, t1=k["al4"] * l4, a0=zero, a1=-(k["w4"] ** 2) * l4)]
+    # the loop: coupler from the driven crank pin B (no elastic motion) to C, follower from the
+    # ground pivot D to C; C is joint 0
+    loop = [LoopLink(-1, 0, c3, s3, k["w3"], k["al3"]), LoopLink(-1, 0, c4, s4, k["w4"], k["al4"])]
+    bb = beam.bending_basis(n_el)
+    ab = beam.axial_basis_fixed(n_el)
+    mb, ma = bb.eigenvalues.size, ab.eigenvalues.size
+    omegas_b = [np.sqrt(bb.eigenvalues[:, None] * (e_mod[j] * inertia[j] / (rho_a[j] * lengths[j] ** 4)))
+                for j in range(2)]
+    omegas_a = [np.sqrt(ab.eigenvalues[:, None] * (e_mod[j] * area[j] / (rho_a[j] * lengths[j] ** 2)))
+                for j in range(2)]
+    w_all = np.concatenate(omegas_b + omegas_a, axis=0)
+    col = lambda v: v[None, :, None]  # noqa: E731  (m,) -> (1, m, 1)
+    sin43 = s4 * c3 - c4 * s3
+    geo = bb.geometric if geometric_stiffness else None
+    scale = DIVERGENCE_SCALE * np.minimum(l3, l4)
+    n = x.shape[0]
+
+    def assemble(extra, qdd):
+        """Loads, axial forces and coupling for chord accelerations ``extra`` and the previous
+        pass's elastic accelerations ``qdd`` (None in the first pass)."""
+        acc = [{key: rigid[j][key] + extra[j][key] for key in rigid[j]} for j in range(2)]
+        m_end = [end_normal_force(rho_a[j] * lengths[j], acc[j]["t0"], acc[j]["t1"]) for j in range(2)]
+        if qdd is not None:  # the links' elastic transverse inertia adds to the joint force at C
+            for j in range(2):
+                m_end[j] = m_end[j] + at_all_nodes(rho_a[j] * lengths[j] * combine(bb.load[1], qdd[:, j * mb : (j + 1) * mb]))
+        fcx = (m_end[0] * c4 + m_end[1] * c3) / sin43
+        fcy = (m_end[0] * s4 + m_end[1] * s3) / sin43
+        f_end = [fcx * c3 + fcy * s3, -(fcx * c4 + fcy * s4)]
+        loads_b = [-(acc[j]["t0"][:, None] * col(bb.load[0]) + acc[j]["t1"][:, None] * col(bb.load[1])) for j in range(2)]
+        loads_a = [-(acc[j]["a0"][:, None] * col(ab.load[0]) + acc[j]["a1"][:, None] * col(ab.load[1])) for j in range(2)]
+        axial = [axial_force_coefficients(rho_a[j] * lengths[j], acc[j]["a0"], acc[j]["a1"], f_end[j]) for j in range(2)]
+        return np.concatenate(loads_b + loads_a, axis=1), axial
+
+    def solve(load, p_links, unstable):
+        coupling = link_coupling(
+            [(0, geo, without(p_links[0], unstable), k["w3"] if rotating_frame else None),
+             (mb, geo, without(p_links[1], unstable), k["w4"] if rotating_frame else None)], mb, h)
+        q0, qd0 = initial_state(initial_state_kind, w_all, load, coupling, h)
+        return propagate_fast(w_all, zeta, h, load, q0, qd0, coupling)
+
+    def joint(q, qd, qdd, axial):
+        b, bd, bdd = [], [], []
+        for j in range(2):
+            sl = slice(j * mb, (j + 1) * mb)
+            short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl], lengths[j])]
+            nn = axial[j]
+            delta = lengths[j] / (e_mod[j] * area[j]) * (nn[:, 0] + nn[:, 1] / 2 + nn[:, 2] / 3)
+            delta_d = rate(delta, h)
+            b.append(delta - short[0])
+            bd.append(delta_d - short[1])
+            bdd.append(rate(delta_d, h) - short[2])
+        return joint_motion(loop, 1, b, bd, bdd)
+
+    no_extra = [{key: zero for key in rigid[j]} for j in range(2)]
+    load, axial = assemble(no_extra, None)
+    ps = [axial[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
+    ratios = [buckling(wb, pl, bb.geometric, check=geometric_stiffness) for wb, pl in zip(omegas_b, ps)]
+    unstable = (ratios[0][1] | ratios[1][1]) if geometric_stiffness else np.zeros(n, bool)
+    q, qd, qdd = solve(load, ps, unstable)
+    if geometric_stiffness:
+        unstable = unstable | diverged(q, scale)
+    passes = np.ones(n, dtype=np.int64)
+    converged = np.zeros(n, dtype=bool)
+    d_prev = None
+    for _ in range(MAX_PASSES - 1):
+        qdd_fb = np.where(unstable, 0.0, qdd)
+        d, _, ddd = joint(q, qd, qdd_fb, axial)
+        d = np.where(np.isfinite(d), d, 0.0)
+        ddd = np.where(unstable[None, :, None, None] | ~np.isfinite(ddd), 0.0, ddd)
+        if d_prev is not None:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                change = np.abs(d - d_prev).max(axis=(0, 2, 3)) / np.abs(d).max(axis=(0, 2, 3))
+            converged = converged | ~(change > PASS_TOLERANCE) | unstable
+            if converged.all():
+                break
+        d_prev = d
+        passes = passes + ~converged
+        extra = [chord_acceleration(lk, ddd) for lk in loop]
+        load, axial = assemble(extra, qdd_fb if geometric_stiffness else None)
+        ps = [axial[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
+        q, qd, qdd = solve(load, ps, unstable)
+        if geometric_stiffness:
+            tipped = diverged(q, scale) & ~unstable
+            if tipped.any():  # designs the coupling tipped over: masked, rerun without their axial force
+                unstable = unstable | tipped
+                q, qd, qdd = solve(load, ps, unstable)
+    d, _, _ = joint(q, qd, np.where(unstable, 0.0, qdd), axial)
+    sel = grid.output_nodes
+    q = q[sel]
+    node = slice(sel.start + 1, sel.stop + 1, sel.step)
+    dcx, dcy = d[node, :, 0, 0], d[node, :, 0, 1]
+
+    tr = np.transpose
+    out = {}
+    bx, by = (v[node] for v in k["B"])
+    cx, cy = (v[node] for v in k["C"])
+    starts = {"coupler": (bx, by), "follower": (l1 + 0 * bx, 0 * bx)}
+    chords = {"coupler": (c3[node], s3[node]), "follower": (c4[node], s4[node])}
+    for j, name in enumerate(("coupler", "follower")):
+        qb = q[:, j * mb : (j + 1) * mb]
+        w_mid = combine(bb.midpoint, qb)
+        u_lin = combine(ab.midpoint, q[:, 2 * mb + j * ma : 2 * mb + (j + 1) * ma])
+        length = lengths[j]
+        co, so = chords[name]
+        sx, sy = starts[name]
+        shortening, = quadratic((bb.shortening,), qb)
+        # midpoint of the moved chord, plus the midpoint's own motion relative to it
+        u_rel = u_lin + shortening / length
+        px = 0.5 * (sx + cx + dcx) + co * u_rel - so * w_mid
+        py = 0.5 * (sy + cy + dcy) + so * u_rel + co * w_mid
+        nn = axial[j][node]
+        out[f"{name}_midpoint"] = np.stack([tr(px), tr(py)], axis=-1)
+        out[f"{name}_midpoint_deflection"] = tr(w_mid)
+        out[f"{name}_midpoint_axial"] = tr(u_rel)
+        out[f"{name}_axial_force"] = tr(nn[:, 0])
+        out[f"{name}_deflection_ratio"] = np.abs(w_mid).max(axis=0) / length
+        stress = link_stress(qb, bb.shapes, n_el, length, e_mod[j], h_m[j], area[j], nn)
+        out[f"{name}_mass"] = link_mass(rho[j], area[j], length)
+        out[f"{name}_max_stress"] = stress["max_stress"]
+        out[f"{name}_stress_amplitude"] = stress["stress_amplitude"]
+    th2 = k["th2"][node]
+    out["crank_midpoint"] = np.stack([tr(0.5 * l2 * np.cos(th2)), tr(0.5 * l2 * np.sin(th2))], axis=-1)
+    out["joint_C"] = np.stack([tr(cx + dcx), tr(cy + dcy)], axis=-1)
+    out["crank_angle"] = tr(np.broadcast_to(th2, bx.shape))
+    freq = w_all.T / (2 * np.pi)
+    out["coupler_bending_frequencies"] = freq[:, :mb]
+    out["follower_bending_frequencies"] = freq[:, mb : 2 * mb]
+    out["coupler_axial_frequencies"] = freq[:, 2 * mb : 2 * mb + ma]
+    out["follower_axial_frequencies"] = freq[:, 2 * mb + ma :]
+    out["coupler_buckling_ratio"], out["follower_buckling_ratio"] = ratios[0][0], ratios[1][0]
+    crank_hz = omega / (2 * np.pi)
+    for name, ratio, f in (("coupler", ratios[0][0], freq[:, 0]), ("follower", ratios[1][0], freq[:, mb])):
+        with np.errstate(divide="ignore"):
+            out[f"{name}_buckling_safety"] = np.where(ratio > 0, 1.0 / np.maximum(ratio, 1e-300), np.inf)
+        out[f"{name}_frequency_ratio"] = f / crank_hz
+    out["coupling_passes"] = passes
+    out["_buckles"] = unstable
+    out["_diverges"] = unstable & ~(ratios[0][1] | ratios[1][1])
+    out["_unconverged"] = ~converged & ~unstable
+    return out
