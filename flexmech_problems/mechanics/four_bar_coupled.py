@@ -38,13 +38,16 @@ from .modal import propagate_fast
 from .sections import rod_section
 from .stress import link_mass, link_stress
 
-__all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES"]
+__all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES", "SLOW_FRACTION"]
 
 #: the fixed-point iteration stops when the joint's elastic displacement changes by less than
 #: this fraction of its peak between two passes. It contracts by about 10 per pass on the
 #: reference designs (FB1: 0.13, 0.011, 8e-4, 7e-5), so 5 propagations reach it; the coupling
 #: itself moves the deflections by about 1 % of their range, so what is left of it is ~1e-6
 PASS_TOLERANCE = 1e-4
+#: bending modes below this fraction of the link's first (fixed-fixed) axial frequency move the
+#: joint through their elastic inertia; the joint's own dynamics are at the axial frequencies
+SLOW_FRACTION = 0.2
 #: propagations at most; a design still changing after them is masked as not converged
 MAX_PASSES = 10
 
@@ -91,17 +94,25 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
     scale = DIVERGENCE_SCALE * np.minimum(l3, l4)
     n = x.shape[0]
 
+    def end_forces(m_end):
+        """Axial components (along each link) of the joint force at C from the normal end forces
+        that balance each link's moment about its start pin."""
+        fcx = (m_end[0] * c4 + m_end[1] * c3) / sin43
+        fcy = (m_end[0] * s4 + m_end[1] * s3) / sin43
+        return [fcx * c3 + fcy * s3, -(fcx * c4 + fcy * s4)]
+
+    def elastic_moments(qdd):
+        """Normal end forces of the links' elastic transverse inertia (modal accelerations qdd)."""
+        return [at_all_nodes(rho_a[j] * lengths[j] * combine(bb.load[1], qdd[:, j * mb : (j + 1) * mb])) for j in range(2)]
+
     def assemble(extra, qdd):
         """Loads, axial forces and coupling for chord accelerations ``extra`` and the previous
         pass's elastic accelerations ``qdd`` (None in the first pass)."""
         acc = [{key: rigid[j][key] + extra[j][key] for key in rigid[j]} for j in range(2)]
         m_end = [end_normal_force(rho_a[j] * lengths[j], acc[j]["t0"], acc[j]["t1"]) for j in range(2)]
         if qdd is not None:  # the links' elastic transverse inertia adds to the joint force at C
-            for j in range(2):
-                m_end[j] = m_end[j] + at_all_nodes(rho_a[j] * lengths[j] * combine(bb.load[1], qdd[:, j * mb : (j + 1) * mb]))
-        fcx = (m_end[0] * c4 + m_end[1] * c3) / sin43
-        fcy = (m_end[0] * s4 + m_end[1] * s3) / sin43
-        f_end = [fcx * c3 + fcy * s3, -(fcx * c4 + fcy * s4)]
+            m_end = [m + r for m, r in zip(m_end, elastic_moments(qdd))]
+        f_end = end_forces(m_end)
         loads_b = [-(acc[j]["t0"][:, None] * col(bb.load[0]) + acc[j]["t1"][:, None] * col(bb.load[1])) for j in range(2)]
         loads_a = [-(acc[j]["a0"][:, None] * col(ab.load[0]) + acc[j]["a1"][:, None] * col(ab.load[1])) for j in range(2)]
         axial = [axial_force_coefficients(rho_a[j] * lengths[j], acc[j]["a0"], acc[j]["a1"], f_end[j]) for j in range(2)]
@@ -114,21 +125,50 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         q0, qd0 = initial_state(initial_state_kind, w_all, load, coupling, h)
         return propagate_fast(w_all, zeta, h, load, q0, qd0, coupling)
 
-    def joint(q, qd, qdd, axial):
+    # bending modes well below each link's first axial mode, whose elastic joint force moves the
+    # joint quasi-statically (the joint condensation holds there; see delta_rates below)
+    slow = np.concatenate([omegas_b[j] < SLOW_FRACTION * omegas_a[j][:1] for j in range(2)]
+                          + [np.zeros((2 * ma, n), bool)], axis=0)
+
+    def joint(q, qd, qdd, axial, load, feedback):
         b, bd, bdd = [], [], []
+        if feedback:
+            # rates of the elastic joint force from the modal equations (exact for each mode
+            # without the small geometric coupling): with q3, q4 the 3rd and 4th derivatives,
+            # q3 = g' - 2 zeta w q'' - w^2 q' and q4 = g'' - 2 zeta w q3 - w^2 q''
+            g1 = rate(load, h)[1:-1]
+            g2 = rate(rate(load, h), h)[1:-1]
+            q3 = g1 - 2 * zeta * w_all * qdd - w_all**2 * qd
+            q4 = g2 - 2 * zeta * w_all * q3 - w_all**2 * qdd
+            f1 = end_forces(elastic_moments(np.where(slow, q3, 0.0)))
+            f2 = end_forces(elastic_moments(np.where(slow, q4, 0.0)))
         for j in range(2):
             sl = slice(j * mb, (j + 1) * mb)
             short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl], lengths[j])]
-            nn = axial[j]
-            delta = lengths[j] / (e_mod[j] * area[j]) * (nn[:, 0] + nn[:, 1] / 2 + nn[:, 2] / 3)
-            delta_d = rate(delta, h)
-            b.append(delta - short[0])
-            bd.append(delta_d - short[1])
-            bdd.append(rate(delta_d, h) - short[2])
+            compliance = lengths[j] / (e_mod[j] * area[j])
+            d1, d2 = delta_rates[j]
+            if feedback:
+                d1, d2 = d1 + compliance * f1[j], d2 + compliance * f2[j]
+            b.append(elongation(axial[j], j) - short[0])
+            bd.append(d1 - short[1])
+            bdd.append(d2 - short[2])
         return joint_motion(loop, 1, b, bd, bdd)
+
+    def elongation(nn, j):  # delta = int N / (E A) dx for N = n0 + n1 x_hat + n2 x_hat^2
+        return lengths[j] / (e_mod[j] * area[j]) * (nn[:, 0] + nn[:, 1] / 2 + nn[:, 2] / 3)
 
     no_extra = [{key: zero for key in rigid[j]} for j in range(2)]
     load, axial = assemble(no_extra, None)
+    # The elongation's rates: those of the rigid-body axial forces (closed-form kinematics,
+    # smooth) by differences, plus those of the elastic joint force from the modal equations
+    # (joint(), only from the bending modes below SLOW_FRACTION of the link's first axial mode).
+    # Differencing the elastic part instead would feed the upper bending modes, near the
+    # joint's own axial dynamics, back into the joint, which the quasi-static joint does not
+    # represent: the fixed point then diverges at small steps
+    delta_rates = []
+    for j in range(2):
+        rate1 = rate(elongation(axial[j], j), h)
+        delta_rates.append((rate1, rate(rate1, h)))
     ps = [axial[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
     ratios = [buckling(wb, pl, bb.geometric, check=geometric_stiffness) for wb, pl in zip(omegas_b, ps)]
     unstable = (ratios[0][1] | ratios[1][1]) if geometric_stiffness else np.zeros(n, bool)
@@ -138,29 +178,33 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
     passes = np.ones(n, dtype=np.int64)
     converged = np.zeros(n, dtype=bool)
     d_prev = None
-    for _ in range(MAX_PASSES - 1):
+    for it in range(MAX_PASSES):
         qdd_fb = np.where(unstable, 0.0, qdd)
-        d, _, ddd = joint(q, qd, qdd_fb, axial)
+        d, _, ddd = joint(q, qd, qdd_fb, axial, load, geometric_stiffness and it > 0)
         d = np.where(np.isfinite(d), d, 0.0)
         ddd = np.where(unstable[None, :, None, None] | ~np.isfinite(ddd), 0.0, ddd)
         if d_prev is not None:
             with np.errstate(invalid="ignore", divide="ignore"):
                 change = np.abs(d - d_prev).max(axis=(0, 2, 3)) / np.abs(d).max(axis=(0, 2, 3))
             converged = converged | ~(change > PASS_TOLERANCE) | unstable
-            if converged.all():
-                break
+        if converged.all() or it == MAX_PASSES - 1:
+            break
         d_prev = d
-        passes = passes + ~converged
         extra = [chord_acceleration(lk, ddd) for lk in loop]
-        load, axial = assemble(extra, qdd_fb if geometric_stiffness else None)
-        ps = [axial[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
-        q, qd, qdd = solve(load, ps, unstable)
+        load, axial_new = assemble(extra, qdd_fb if geometric_stiffness else None)
+        ps = [axial_new[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
+        new = solve(load, ps, unstable)
         if geometric_stiffness:
-            tipped = diverged(q, scale) & ~unstable
+            tipped = diverged(new[0], scale) & ~unstable & ~converged
             if tipped.any():  # designs the coupling tipped over: masked, rerun without their axial force
                 unstable = unstable | tipped
-                q, qd, qdd = solve(load, ps, unstable)
-    d, _, _ = joint(q, qd, np.where(unstable, 0.0, qdd), axial)
+                new = solve(load, ps, unstable)
+        # a design that has converged keeps the state it converged with, so that it evaluates the
+        # same in any batch (the batch iterates until its slowest design has converged)
+        q, qd, qdd = (np.where(converged, old, upd) for old, upd in zip((q, qd, qdd), new))
+        axial = [np.where(converged, old, upd) for old, upd in zip(axial, axial_new)]
+        passes = passes + ~converged
+    d, _, _ = joint(q, qd, np.where(unstable, 0.0, qdd), axial, load, False)
     sel = grid.output_nodes
     q = q[sel]
     node = slice(sel.start + 1, sel.stop + 1, sel.step)
