@@ -38,16 +38,13 @@ from .modal import propagate_fast
 from .sections import rod_section
 from .stress import link_mass, link_stress
 
-__all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES", "SLOW_FRACTION"]
+__all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES"]
 
 #: the fixed-point iteration stops when the joint's elastic displacement changes by less than
 #: this fraction of its peak between two passes. It contracts by about 10 per pass on the
 #: reference designs (FB1: 0.13, 0.011, 8e-4, 7e-5), so 5 propagations reach it; the coupling
 #: itself moves the deflections by about 1 % of their range, so what is left of it is ~1e-6
 PASS_TOLERANCE = 1e-4
-#: bending modes below this fraction of the link's first (fixed-fixed) axial frequency move the
-#: joint through their elastic inertia; the joint's own dynamics are at the axial frequencies
-SLOW_FRACTION = 0.2
 #: propagations at most; a design still changing after them is masked as not converged
 MAX_PASSES = 10
 
@@ -125,33 +122,14 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         q0, qd0 = initial_state(initial_state_kind, w_all, load, coupling, h)
         return propagate_fast(w_all, zeta, h, load, q0, qd0, coupling)
 
-    # bending modes well below each link's first axial mode, whose elastic joint force moves the
-    # joint quasi-statically (the joint condensation holds there; see delta_rates below)
-    slow = np.concatenate([omegas_b[j] < SLOW_FRACTION * omegas_a[j][:1] for j in range(2)]
-                          + [np.zeros((2 * ma, n), bool)], axis=0)
-
-    def joint(q, qd, qdd, axial, load, feedback):
+    def joint(q, qd, qdd, axial):
         b, bd, bdd = [], [], []
-        if feedback:
-            # rates of the elastic joint force from the modal equations (exact for each mode
-            # without the small geometric coupling): with q3, q4 the 3rd and 4th derivatives,
-            # q3 = g' - 2 zeta w q'' - w^2 q' and q4 = g'' - 2 zeta w q3 - w^2 q''
-            g1 = rate(load, h)[1:-1]
-            g2 = rate(rate(load, h), h)[1:-1]
-            q3 = g1 - 2 * zeta * w_all * qdd - w_all**2 * qd
-            q4 = g2 - 2 * zeta * w_all * q3 - w_all**2 * qdd
-            f1 = end_forces(elastic_moments(np.where(slow, q3, 0.0)))
-            f2 = end_forces(elastic_moments(np.where(slow, q4, 0.0)))
         for j in range(2):
             sl = slice(j * mb, (j + 1) * mb)
             short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl], lengths[j])]
-            compliance = lengths[j] / (e_mod[j] * area[j])
-            d1, d2 = delta_rates[j]
-            if feedback:
-                d1, d2 = d1 + compliance * f1[j], d2 + compliance * f2[j]
             b.append(elongation(axial[j], j) - short[0])
-            bd.append(d1 - short[1])
-            bdd.append(d2 - short[2])
+            bd.append(delta_rates[j][0] - short[1])
+            bdd.append(delta_rates[j][1] - short[2])
         return joint_motion(loop, 1, b, bd, bdd)
 
     def elongation(nn, j):  # delta = int N / (E A) dx for N = n0 + n1 x_hat + n2 x_hat^2
@@ -159,12 +137,13 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
 
     no_extra = [{key: zero for key in rigid[j]} for j in range(2)]
     load, axial = assemble(no_extra, None)
-    # The elongation's rates: those of the rigid-body axial forces (closed-form kinematics,
-    # smooth) by differences, plus those of the elastic joint force from the modal equations
-    # (joint(), only from the bending modes below SLOW_FRACTION of the link's first axial mode).
-    # Differencing the elastic part instead would feed the upper bending modes, near the
-    # joint's own axial dynamics, back into the joint, which the quasi-static joint does not
-    # represent: the fixed point then diverges at small steps
+    # The elongation's rates are those of the rigid-body axial forces (closed-form kinematics,
+    # smooth); the elastic part of the axial force moves the joint (its displacement includes
+    # it) but its acceleration is left out: differenced, it feeds the upper bending modes, near
+    # the joint's own axial dynamics (kHz), back into the joint, which the quasi-static joint
+    # does not represent, and the fixed point diverges at small steps; taken from the modal
+    # equations (4th derivative g'' - w^2 q'') it does the same through g''. It is ~1e-7 m against
+    # ~1e-6-1e-5 m of bending shortening (docs/model.md gives what it changes)
     delta_rates = []
     for j in range(2):
         rate1 = rate(elongation(axial[j], j), h)
@@ -180,7 +159,7 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
     d_prev = None
     for it in range(MAX_PASSES):
         qdd_fb = np.where(unstable, 0.0, qdd)
-        d, _, ddd = joint(q, qd, qdd_fb, axial, load, geometric_stiffness and it > 0)
+        d, _, ddd = joint(q, qd, qdd_fb, axial)
         d = np.where(np.isfinite(d), d, 0.0)
         ddd = np.where(unstable[None, :, None, None] | ~np.isfinite(ddd), 0.0, ddd)
         if d_prev is not None:
@@ -204,7 +183,7 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         q, qd, qdd = (np.where(converged, old, upd) for old, upd in zip((q, qd, qdd), new))
         axial = [np.where(converged, old, upd) for old, upd in zip(axial, axial_new)]
         passes = passes + ~converged
-    d, _, _ = joint(q, qd, np.where(unstable, 0.0, qdd), axial, load, False)
+    d, _, _ = joint(q, qd, np.where(unstable, 0.0, qdd), axial)
     sel = grid.output_nodes
     q = q[sel]
     node = slice(sel.start + 1, sel.stop + 1, sel.step)
