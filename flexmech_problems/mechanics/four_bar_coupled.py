@@ -50,13 +50,16 @@ MAX_PASSES = 10
 
 
 def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness,
-                           rotating_frame):
+                           rotating_frame, diagnostics=None):
     """Coupled four-bar for one chunk of designs; the same outputs as ``four_bar._simulate_chunk``.
 
     Parameters are those of ``four_bar._simulate_chunk`` (designs ``x`` (N, 4) in mm, per-link
     properties ``props`` (N, 2, 4), the internal grid and the model options); see
     :func:`flexmech_problems.simulate_four_bar` for the outputs, plus ``coupling_passes`` (N,),
-    the number of propagations each design needed.
+    the number of propagations each design needed. ``diagnostics``, a dict, receives the last
+    propagation's modal state at every grid time (``q``, ``qd``, ``qdd`` (n_out, m, N)), its
+    load (n_nodes, m, N), coupling, frequencies ``omega`` (m, N) and the joint's displacement
+    ``d`` (n_nodes, N, 1, 2) (for the energy-balance test).
     """
     l1, l2, l3, l4 = (x[:, j] * 1e-3 for j in range(4))
     rho = [props[:, j, 0] for j in range(2)]
@@ -120,7 +123,10 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
             [(0, geo, without(p_links[0], unstable), k["w3"] if rotating_frame else None),
              (mb, geo, without(p_links[1], unstable), k["w4"] if rotating_frame else None)], mb, h)
         q0, qd0 = initial_state(initial_state_kind, w_all, load, coupling, h)
+        last.update(load=load, coupling=coupling)
         return propagate_fast(w_all, zeta, h, load, q0, qd0, coupling)
+
+    last = {}
 
     def joint(q, qd, qdd, axial):
         b, bd, bdd = [], [], []
@@ -184,6 +190,8 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         axial = [np.where(converged, old, upd) for old, upd in zip(axial, axial_new)]
         passes = passes + ~converged
     d, _, _ = joint(q, qd, np.where(unstable, 0.0, qdd), axial)
+    if diagnostics is not None:
+        diagnostics.update(last, q=q, qd=qd, qdd=qdd, omega=w_all, d=d)
     sel = grid.output_nodes
     q = q[sel]
     node = slice(sel.start + 1, sel.stop + 1, sel.step)
