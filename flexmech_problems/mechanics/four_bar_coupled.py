@@ -15,6 +15,8 @@ formulation in ``docs/model.md``.
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from . import beam
@@ -40,27 +42,21 @@ from .stress import link_mass, link_stress
 
 __all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES"]
 
-#: the fixed-point iteration stops when the joint's elastic displacement changes by less than
-#: this fraction of its peak between two passes. It contracts by about 10 per pass on the
-#: reference designs (FB1: 0.13, 0.011, 8e-4, 7e-5), so 5 propagations reach it; the coupling
+#: the fixed-point iteration stops when the joint's acceleration computed from a pass differs
+#: from the one that pass was loaded with by less than this fraction of its peak. The coupling
 #: itself moves the deflections by about 1 % of their range, so what is left of it is ~1e-6
 PASS_TOLERANCE = 1e-4
+#: bound on the Aitken relaxation factor of a pass (a secant step, 1 for plain substitution)
+RELAX_LIMIT = 4.0
 #: propagations at most; a design still changing after them is masked as not converged
-MAX_PASSES = 10
+MAX_PASSES = 20
 
 
-def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness,
-                           rotating_frame, diagnostics=None):
-    """Coupled four-bar for one chunk of designs; the same outputs as ``four_bar._simulate_chunk``.
-
-    Parameters are those of ``four_bar._simulate_chunk`` (designs ``x`` (N, 4) in mm, per-link
-    properties ``props`` (N, 2, 4), the internal grid and the model options); see
-    :func:`flexmech_problems.simulate_four_bar` for the outputs, plus ``coupling_passes`` (N,),
-    the number of propagations each design needed. ``diagnostics``, a dict, receives the last
-    propagation's modal state at every grid time (``q``, ``qd``, ``qdd`` (n_out, m, N)), its
-    load (n_nodes, m, N), coupling, frequencies ``omega`` (m, N) and the joint's displacement
-    ``d`` (n_nodes, N, 1, 2) (for the energy-balance test).
-    """
+def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness, rotating_frame):
+    """Everything one pass of the coupled model needs for the designs ``x`` (a namespace): the
+    rigid-body kinematics and loads, the links' bases, and the pass's three steps ``assemble``
+    (loads and axial forces for given joint accelerations), ``solve`` (one exact propagation) and
+    ``joint`` (the joint's motion from a modal state)."""
     l1, l2, l3, l4 = (x[:, j] * 1e-3 for j in range(4))
     rho = [props[:, j, 0] for j in range(2)]
     e_mod = [props[:, j, 1] for j in range(2)]
@@ -92,7 +88,6 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
     sin43 = s4 * c3 - c4 * s3
     geo = bb.geometric if geometric_stiffness else None
     scale = DIVERGENCE_SCALE * np.minimum(l3, l4)
-    n = x.shape[0]
 
     def end_forces(m_end):
         """Axial components (along each link) of the joint force at C from the normal end forces
@@ -154,44 +149,94 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
     for j in range(2):
         rate1 = rate(elongation(axial[j], j), h)
         delta_rates.append((rate1, rate(rate1, h)))
-    ps = [axial[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
-    ratios = [buckling(wb, pl, bb.geometric, check=geometric_stiffness) for wb, pl in zip(omegas_b, ps)]
+    return SimpleNamespace(**{name: value for name, value in locals().items() if not name.startswith("_")})
+
+
+def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness,
+                           rotating_frame, diagnostics=None):
+    """Coupled four-bar for one chunk of designs; the same outputs as ``four_bar._simulate_chunk``.
+
+    Parameters are those of ``four_bar._simulate_chunk`` (designs ``x`` (N, 4) in mm, per-link
+    properties ``props`` (N, 2, 4), the internal grid and the model options); see
+    :func:`flexmech_problems.simulate_four_bar` for the outputs, plus ``coupling_passes`` (N,),
+    the number of propagations each design needed. ``diagnostics``, a dict, receives the last
+    propagation's modal state at every grid time (``q``, ``qd``, ``qdd`` (n_out, m, N)), its
+    load (n_nodes, m, N), coupling, frequencies ``omega`` (m, N) and the joint's displacement
+    ``d`` (n_nodes, N, 1, 2) (for the energy-balance test).
+    """
+    m0 = _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness, rotating_frame)
+    n = x.shape[0]
+    load, axial = m0.load, m0.axial
+    ps = [axial[j] / (m0.rho_a[j] * m0.lengths[j] ** 2) for j in range(2)]
+    ratios = [buckling(wb, pl, m0.bb.geometric, check=geometric_stiffness) for wb, pl in zip(m0.omegas_b, ps)]
     unstable = (ratios[0][1] | ratios[1][1]) if geometric_stiffness else np.zeros(n, bool)
-    q, qd, qdd = solve(load, ps, unstable)
+    q, qd, qdd = m0.solve(load, ps, unstable)
     if geometric_stiffness:
-        unstable = unstable | diverged(q, scale)
+        unstable = unstable | diverged(q, m0.scale)
     passes = np.ones(n, dtype=np.int64)
     converged = np.zeros(n, dtype=bool)
-    d_prev = None
+    axes = (0, 2, 3)
+    x_in = np.zeros((grid.n_nodes, n, 1, 2))  # the joint accelerations each state was computed with
+    r_prev = np.zeros_like(x_in)
+    relax = np.ones(n)
+    sub, sub_rows = m0, np.arange(n)
     for it in range(MAX_PASSES):
-        qdd_fb = np.where(unstable, 0.0, qdd)
-        d, _, ddd = joint(q, qd, qdd_fb, axial)
-        d = np.where(np.isfinite(d), d, 0.0)
-        ddd = np.where(unstable[None, :, None, None] | ~np.isfinite(ddd), 0.0, ddd)
-        if d_prev is not None:
-            with np.errstate(invalid="ignore", divide="ignore"):
-                change = np.abs(d - d_prev).max(axis=(0, 2, 3)) / np.abs(d).max(axis=(0, 2, 3))
-            converged = converged | ~(change > PASS_TOLERANCE) | unstable
+        # only the designs still iterating are propagated again: the cost is the passes each
+        # design needs, not those of the slowest design of the batch
+        act = np.flatnonzero(~converged)
+        if act.size != sub_rows.size:
+            sub, sub_rows = _loop_model(x[act], props[act], grid, omega, zeta, n_el, initial_state_kind,
+                                        geometric_stiffness, rotating_frame), act
+        sel3 = (slice(None), slice(None), act)
+        qdd_fb = np.where(unstable[act], 0.0, qdd[sel3])
+        _, _, ddd = sub.joint(q[sel3], qd[sel3], qdd_fb, [a[sel3] for a in axial])
+        ddd = np.where(unstable[act][None, :, None, None] | ~np.isfinite(ddd), 0.0, ddd)
+        residual = ddd - x_in[:, act]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            size = np.abs(residual).max(axis=axes) / np.abs(ddd).max(axis=axes)
+        if it > 0:
+            converged[act] = ~(size > PASS_TOLERANCE) | unstable[act]
         if converged.all() or it == MAX_PASSES - 1:
             break
-        d_prev = d
-        extra = [chord_acceleration(lk, ddd) for lk in loop]
-        load, axial_new = assemble(extra, qdd_fb if geometric_stiffness else None)
-        ps = [axial_new[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
-        new = solve(load, ps, unstable)
+        # Aitken's dynamic relaxation, per design (the secant of the residual between two passes):
+        # the loop's gain grows as the transmission angle falls, and plain substitution then
+        # converges slowly or not at all
+        if it > 0:
+            dr = residual - r_prev[:, act]
+            with np.errstate(invalid="ignore", divide="ignore"):
+                step = -relax[act] * (r_prev[:, act] * dr).sum(axis=axes) / (dr * dr).sum(axis=axes)
+            relax[act] = np.clip(np.where(np.isfinite(step), step, 1.0), -RELAX_LIMIT, RELAX_LIMIT)
+        r_prev[:, act] = residual
+        go = np.flatnonzero(~converged)  # the designs that take another pass
+        keep = ~converged[act]
+        if go.size != sub_rows.size:
+            sub, sub_rows = _loop_model(x[go], props[go], grid, omega, zeta, n_el, initial_state_kind,
+                                        geometric_stiffness, rotating_frame), go
+        x_next = x_in[:, act][:, keep] + relax[go][None, :, None, None] * residual[:, keep]
+        extra = [chord_acceleration(lk, x_next) for lk in sub.loop]
+        load, axial_new = sub.assemble(extra, qdd_fb[..., keep] if geometric_stiffness else None)
+        ps = [axial_new[j] / (sub.rho_a[j] * sub.lengths[j] ** 2) for j in range(2)]
+        new = sub.solve(load, ps, unstable[go])
         if geometric_stiffness:
-            tipped = diverged(new[0], scale) & ~unstable & ~converged
+            tipped = diverged(new[0], sub.scale) & ~unstable[go]
             if tipped.any():  # designs the coupling tipped over: masked, rerun without their axial force
-                unstable = unstable | tipped
-                new = solve(load, ps, unstable)
+                unstable[go] = unstable[go] | tipped
+                new = sub.solve(load, ps, unstable[go])
         # a design that has converged keeps the state it converged with, so that it evaluates the
-        # same in any batch (the batch iterates until its slowest design has converged)
-        q, qd, qdd = (np.where(converged, old, upd) for old, upd in zip((q, qd, qdd), new))
-        axial = [np.where(converged, old, upd) for old, upd in zip(axial, axial_new)]
-        passes = passes + ~converged
-    d, _, _ = joint(q, qd, np.where(unstable, 0.0, qdd), axial)
+        # same in any batch
+        for full, upd in zip((q, qd, qdd), new):
+            full[:, :, go] = upd
+        for full, upd in zip(axial, axial_new):
+            full[:, :, go] = upd
+        x_in[:, go] = x_next
+        passes[go] += 1
+    d, _, _ = m0.joint(q, qd, np.where(unstable, 0.0, qdd), axial)
     if diagnostics is not None:
-        diagnostics.update(last, q=q, qd=qd, qdd=qdd, omega=w_all, d=d)
+        diagnostics.update(sub.last, q=q, qd=qd, qdd=qdd, omega=m0.w_all, d=d)
+    k, bb, ab, mb, ma, w_all = m0.k, m0.bb, m0.ab, m0.mb, m0.ma, m0.w_all
+    lengths, rho, e_mod, h_m, area = m0.lengths, m0.rho, m0.e_mod, m0.h_m, m0.area
+    l1, l2 = x[:, 0] * 1e-3, x[:, 1] * 1e-3
+    c3, s3, c4, s4 = k["c3"], k["s3"], k["c4"], k["s4"]
     sel = grid.output_nodes
     q = q[sel]
     node = slice(sel.start + 1, sel.stop + 1, sel.step)
