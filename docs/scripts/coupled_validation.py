@@ -120,17 +120,23 @@ def figure(path):
     import matplotlib.pyplot as plt
 
     d = np.load(DATA / "exudyn_FB3.npz")
+    key = "follower_midpoint_deflection"
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    for ax, key in zip(axes, DEFL):
-        ax.plot(d["t"], d[key] * 1e3, "k-", lw=2.5, label="Exudyn (ANCF, 32 elements)")
-        for name, style in (("substructured", "C1--"), ("coupled", "C0-")):
-            r = FORMULATIONS[name](d["design"], n_elements=8, max_step=1e-3, **UNDEFORMED)
-            ax.plot(d["t"], r[key] * 1e3, style, lw=1.2,
-                    label=f"{name}, 8 elements ({100 * nrmse(r[key], d[key]):.2f} %)")
-        ax.set_ylabel(key.replace("_", " ") + " (mm)")
+    axes[0].plot(d["t"], d[key] * 1e3, "k-", lw=2.5, label="Exudyn (ANCF, 32 elements)")
+    span = np.ptp(d[key])
+    for name, style in (("substructured", "C1--"), ("coupled", "C0-")):
+        r = FORMULATIONS[name](d["design"], n_elements=8, max_step=1e-3, **UNDEFORMED)
+        label = f"{name}, 8 elements (Eq. 24: {100 * nrmse(r[key], d[key]):.2f} %)"
+        axes[0].plot(d["t"], r[key] * 1e3, style, lw=1.2, label=label)
+        axes[1].plot(d["t"], 100 * (r[key] - d[key]) / span, style, lw=1.2, label=label)
+    axes[0].set_ylabel("follower midpoint\ndeflection (mm)")
+    axes[1].set_ylabel("model - Exudyn\n(% of Exudyn's range)")
+    for ax in axes:
         ax.legend(fontsize=8, loc="upper left")
+        ax.grid(alpha=0.3)
     axes[-1].set_xlabel("t (s)")
-    fig.suptitle("FB3 = [280, 140, 260, 230] mm (transmission angle down to 32.5 deg), undeformed start, zeta = 0")
+    fig.suptitle("FB3 = [280, 140, 260, 230] mm (transmission angle down to 32.5 deg),\n"
+                 "undeformed start, no damping", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -157,14 +157,24 @@ def joint_motion(links, n_joints, b, bd, bdd):
     normals = [np.stack([-lk.s, lk.c], axis=-1) for lk in links]
     tangents = [np.stack([lk.c, lk.s], axis=-1) for lk in links]
 
-    def solve(rhs):
-        try:
-            return np.linalg.solve(a, rhs[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            out = np.full(rhs.shape, np.nan)
-            ok = np.abs(np.linalg.det(a)) > 0
-            out[ok] = np.linalg.solve(a[ok], rhs[ok][..., None])[..., 0]
-            return out
+    if n_joints == 1:  # one joint (a four-bar): Cramer's rule, elementwise (no per-matrix LAPACK call)
+        det = a[..., 0, 0] * a[..., 1, 1] - a[..., 0, 1] * a[..., 1, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv_det = np.where(det != 0.0, 1.0 / det, np.nan)
+
+        def solve(rhs):
+            r0, r1 = rhs[..., 0], rhs[..., 1]
+            return np.stack([(a[..., 1, 1] * r0 - a[..., 0, 1] * r1) * inv_det,
+                             (a[..., 0, 0] * r1 - a[..., 1, 0] * r0) * inv_det], axis=-1)
+    else:
+        def solve(rhs):
+            try:
+                return np.linalg.solve(a, rhs[..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                out = np.full(rhs.shape, np.nan)
+                ok = np.abs(np.linalg.det(a)) > 0
+                out[ok] = np.linalg.solve(a[ok], rhs[ok][..., None])[..., 0]
+                return out
 
     x = solve(np.stack(b, axis=-1))
     rel = _relative(links, x)
