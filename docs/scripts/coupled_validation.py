@@ -151,7 +151,7 @@ def main():
         print(exudyn_table(ms), "\n")
     print("## Mesh convergence\n")
     print(mesh_table({}, "Default regime (quasi-static start, zeta = 0.02)"), "\n")
-    print(mesh_table(dict(UNDEFORMED, max_step=1e-3), "Undeformed start, zeta = 0, max_step = 1 ms"), "\n")
+    print(mesh_table(dict(UNDEFORMED, max_step=2.5e-4), "Undeformed start, zeta = 0, max_step = 0.25 ms"), "\n")
     print("## Time step\n")
     print(step_table(), "\n")
     print("## Substructured against coupled, default regime (8 elements)\n")

@@ -129,11 +129,11 @@ def simulate_four_bar(
     coupling : {"substructured", "coupled"}
         ``"substructured"`` (default): coupler and follower are pinned-pinned links coupled by
         the joint force at ``C`` (one extra pass) and a quasi-static axial motion of ``C``.
-        ``"coupled"``: the closed loop through ``C`` (:mod:`~flexmech_problems.mechanics.four_bar_coupled`):
+        ``"coupled"``: the closed loop through ``C`` (module ``mechanics.four_bar_coupled``):
         ``C`` moves with both links' elongation and bending shortening, both chords follow it
         and its acceleration loads both links at every instant, solved as a fixed point; adds
         ``coupling_passes`` (N,), the propagations each design needed. Closer to a geometrically
-        exact code and 2-4 times the cost (``docs/validation.md``, ``benchmarks/coupled.py``).
+        exact code and 6-11 times the cost (``docs/validation.md``, ``benchmarks/coupled.py``).
 
     Returns
     -------

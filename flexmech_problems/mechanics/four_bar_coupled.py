@@ -40,7 +40,7 @@ from .modal import propagate_fast
 from .sections import rod_section
 from .stress import link_mass, link_stress
 
-__all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES"]
+__all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES", "RELAX_LIMIT"]
 
 #: the fixed-point iteration stops when the joint's acceleration computed from a pass differs
 #: from the one that pass was loaded with by less than this fraction of its peak. The coupling
@@ -143,8 +143,8 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
     # it) but its acceleration is left out: differenced, it feeds the upper bending modes, near
     # the joint's own axial dynamics (kHz), back into the joint, which the quasi-static joint
     # does not represent, and the fixed point diverges at small steps; taken from the modal
-    # equations (4th derivative g'' - w^2 q'') it does the same through g''. It is ~1e-7 m against
-    # ~1e-6-1e-5 m of bending shortening (docs/model.md gives what it changes)
+    # equations (4th derivative g'' - w^2 q'') it does the same through g''. The elongation is
+    # 0.2-0.4 um on FB1, its bending shortening 4-11 um (docs/model.md)
     delta_rates = []
     for j in range(2):
         rate1 = rate(elongation(axial[j], j), h)
