@@ -277,3 +277,39 @@ def test_chord_acceleration_interpolates_the_joints_linearly():
     assert a["t1"][0, 0] == pytest.approx(n @ [2.0, -3.0])
     assert a["a0"][0, 0] == pytest.approx(e @ [1.0, 2.0])
     assert a["a1"][0, 0] == pytest.approx(e @ [2.0, -3.0])
+
+
+def test_joint_motion_of_a_two_joint_loop_is_the_six_bar_geometry_with_changed_lengths(rng):
+    # the issue's six-bar: the four-bar O-B-C-D plus C-E (link 5) and E-F (link 6, F a ground
+    # pivot), E on the left of C -> F. Changing the four flexible links' lengths by b moves C and
+    # E by what the circle intersections give; joint_motion must find both from the four chord
+    # equations (C is joint 0, E joint 1; link 5 runs between two moving joints)
+    l1, l2, l3, l4, l5, l6, fx, fy = 0.285, 0.100, 0.250, 0.250, 0.220, 0.240, 0.100, 0.400
+    th = np.linspace(0.0, 2 * np.pi, 37)
+    b_pt = np.stack([l2 * np.cos(th), l2 * np.sin(th)], axis=-1)
+    d_pt = np.broadcast_to([l1, 0.0], b_pt.shape)
+    f_pt = np.broadcast_to([fx, fy], b_pt.shape)
+
+    def positions(dl):
+        c = _circle_intersection(b_pt, d_pt, l3 + dl[0], l4 + dl[1])
+        e = _circle_intersection(c, f_pt, l5 + dl[2], l6 + dl[3])
+        return c, e
+
+    c0, e0 = positions(np.zeros(4))
+    eps = 1e-7
+    dl = eps * rng.normal(size=4)
+    c1, e1 = positions(dl)
+
+    def frame(start, end):
+        v = end - start
+        v = v / np.linalg.norm(v, axis=-1, keepdims=True)
+        z = np.zeros(len(th))[:, None]
+        return v[:, :1], v[:, 1:], z, z
+
+    links = [LoopLink(-1, 0, *frame(b_pt, c0)), LoopLink(-1, 0, *frame(d_pt, c0)),
+             LoopLink(0, 1, *frame(c0, e0)), LoopLink(-1, 1, *frame(f_pt, e0))]
+    b = [np.full((len(th), 1), v) for v in dl]
+    zero = [np.zeros((len(th), 1))] * 4
+    d, _, _ = joint_motion(links, 2, b, zero, zero)
+    for joint, exact in ((0, c1 - c0), (1, e1 - e0)):
+        np.testing.assert_allclose(d[:, 0, joint], exact, rtol=0, atol=1e-4 * np.abs(exact).max())
