@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["LoopLink", "chord_shortening", "joint_motion", "chord_acceleration"]
+__all__ = ["LoopLink", "chord_shortening", "chord_shortening_numpy", "joint_motion", "chord_acceleration"]
 
 
 @dataclass(frozen=True)
@@ -85,8 +85,20 @@ def chord_shortening(g0, q, qd, qdd, length):
     tuple of ndarray, shape (n_t, N)
         ``Delta = q^T G q / (2 L)``, ``Delta' = q^T G q' / L`` and
         ``Delta'' = (q'^T G q' + q^T G q'') / L`` (m, m/s, m/s^2), summed in a fixed order so a
-        design's result does not depend on its batch.
+        design's result does not depend on its batch (compiled; :func:`chord_shortening_numpy`
+        is the numpy reference, tests check they agree to rounding).
     """
+    if _kernel is None:  # pragma: no cover - numba is a declared dependency
+        return chord_shortening_numpy(g0, q, qd, qdd, length)
+    c = np.ascontiguousarray
+    shape = (q.shape[0], q.shape[2])
+    d0, d1, d2 = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    _kernel(c(g0, dtype=float), c(q, dtype=float), c(qd, dtype=float), c(qdd, dtype=float), d0, d1, d2)
+    return 0.5 * d0 / length, d1 / length, d2 / length
+
+
+def chord_shortening_numpy(g0, q, qd, qdd, length):
+    """Numpy reference of :func:`chord_shortening` (same arguments and results)."""
     mb = q.shape[1]
     d0 = np.zeros_like(q[:, 0])
     d1 = np.zeros_like(d0)
@@ -105,6 +117,41 @@ def chord_shortening(g0, q, qd, qdd, length):
         d1 = d1 + q[:, a] * ga_qd
         d2 = d2 + qd[:, a] * ga_qd + q[:, a] * ga_qdd
     return 0.5 * d0 / length, d1 / length, d2 / length
+
+
+def _shortening_py(g0, q, qd, qdd, d0, d1, d2):  # pragma: no mutate block (compiled by numba)
+    # the same sums as chord_shortening_numpy, in the same order per design (design innermost
+    # and contiguous, so the compiler vectorises across designs)
+    n_t, mb, n = q.shape
+    ga_q = np.empty(n)
+    ga_qd = np.empty(n)
+    ga_qdd = np.empty(n)
+    for t in range(n_t):
+        for a in range(mb):
+            for j in range(n):
+                ga_q[j] = 0.0
+                ga_qd[j] = 0.0
+                ga_qdd[j] = 0.0
+            for b in range(mb):
+                gab = g0[a, b]
+                if gab == 0.0:
+                    continue
+                for j in range(n):
+                    ga_q[j] += gab * q[t, b, j]
+                    ga_qd[j] += gab * qd[t, b, j]
+                    ga_qdd[j] += gab * qdd[t, b, j]
+            for j in range(n):
+                d0[t, j] += q[t, a, j] * ga_q[j]
+                d1[t, j] += q[t, a, j] * ga_qd[j]
+                d2[t, j] += qd[t, a, j] * ga_qd[j] + q[t, a, j] * ga_qdd[j]
+    return 0
+
+
+try:  # the compiled fast path; the numpy reference above gives the same numbers
+    import numba as _numba
+except ImportError:  # pragma: no cover - numba is a declared dependency
+    _numba = None  # type: ignore[assignment]
+_kernel = _numba.njit(cache=True)(_shortening_py) if _numba is not None else None
 
 
 def _rows(links, n_joints, shape):

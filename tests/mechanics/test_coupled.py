@@ -313,3 +313,13 @@ def test_joint_motion_of_a_two_joint_loop_is_the_six_bar_geometry_with_changed_l
     d, _, _ = joint_motion(links, 2, b, zero, zero)
     for joint, exact in ((0, c1 - c0), (1, e1 - e0)):
         np.testing.assert_allclose(d[:, 0, joint], exact, rtol=0, atol=1e-4 * np.abs(exact).max())
+
+
+def test_compiled_chord_shortening_equals_the_numpy_reference(rng):
+    from flexmech_problems.mechanics._coupled import chord_shortening_numpy
+
+    g0 = beam.bending_basis(8).geometric[0]
+    q, qd, qdd = (rng.normal(size=(7, g0.shape[0], 5)) * 1e-3 for _ in range(3))
+    length = np.full(5, 0.25)
+    for fast, ref in zip(chord_shortening(g0, q, qd, qdd, length), chord_shortening_numpy(g0, q, qd, qdd, length)):
+        np.testing.assert_allclose(fast, ref, rtol=1e-13, atol=0)
