@@ -27,8 +27,8 @@ with ``dd_j = d_e - d_s``. The joints' motion then moves each link's chord as a 
 (linear interpolation ``(1 - x_hat) d_s + x_hat d_e``), whose acceleration adds to the rigid-body
 inertial load of the link (``a_t0, a_t1, a_a0, a_a1`` of ``_link.py``) and to the joint forces.
 Because ``Delta`` depends on the response, the coupled model is solved by a fixed-point
-iteration over the whole run (:func:`flexmech_problems.mechanics.four_bar_coupled`); each pass is
-an exact modal propagation.
+iteration over the whole run (module ``four_bar_coupled``); each pass is an exact modal
+propagation.
 
 The joint coordinates are condensed quasi-statically: their own dynamics are those of the links'
 axial modes (kHz, above the loading by two decades), which the links' fixed-fixed axial modes

@@ -7,7 +7,8 @@ and the second-order shortening of the bent links, ``_coupled.py``), both chords
 rigid bodies, and that motion's acceleration loads both links and the joint force at every
 instant. The joint force, the links' axial forces (hence geometric stiffness) and the joint's
 motion depend on the response, so the model is a fixed point, found by iterating exact modal
-propagations over the run until the joint's motion changes by less than ``PASS_TOLERANCE``.
+propagations over the run (with Aitken relaxation, per design) until the joint acceleration a
+pass returns matches the one it was loaded with to ``PASS_TOLERANCE``.
 
 Measured against Exudyn and the substructured model in ``docs/validation.md``; the choice of
 formulation in ``docs/model.md``.
