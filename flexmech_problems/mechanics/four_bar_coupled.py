@@ -188,9 +188,13 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         if act.size != sub_rows.size:
             sub, sub_rows = _loop_model(x[act], props[act], grid, omega, zeta, n_el, initial_state_kind,
                                         geometric_stiffness, rotating_frame), act
-        sel3 = (slice(None), slice(None), act)
-        qdd_fb = np.where(unstable[act], 0.0, qdd[sel3])
-        _, _, ddd = sub.joint(q[sel3], qd[sel3], qdd_fb, [a[sel3] for a in axial])
+        if act.size == n:  # every design still iterates: no gather (a copy along the last axis)
+            q_a, qd_a, qdd_a, axial_a = q, qd, qdd, axial
+        else:
+            sel3 = (slice(None), slice(None), act)
+            q_a, qd_a, qdd_a, axial_a = q[sel3], qd[sel3], qdd[sel3], [a[sel3] for a in axial]
+        qdd_fb = np.where(unstable[act], 0.0, qdd_a)
+        _, _, ddd = sub.joint(q_a, qd_a, qdd_fb, axial_a)
         ddd = np.where(unstable[act][None, :, None, None] | ~np.isfinite(ddd), 0.0, ddd)
         residual = ddd - x_in[:, act]
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -225,10 +229,13 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
                 new = sub.solve(load, ps, unstable[go])
         # a design that has converged keeps the state it converged with, so that it evaluates the
         # same in any batch
-        for full, upd in zip((q, qd, qdd), new):
-            full[:, :, go] = upd
-        for full, upd in zip(axial, axial_new):
-            full[:, :, go] = upd
+        if go.size == n:
+            (q, qd, qdd), axial = new, list(axial_new)
+        else:
+            for full, upd in zip((q, qd, qdd), new):
+                full[:, :, go] = upd
+            for full, upd in zip(axial, axial_new):
+                full[:, :, go] = upd
         x_in[:, go] = x_next
         passes[go] += 1
     d, _, _ = m0.joint(q, qd, np.where(unstable, 0.0, qdd), axial)
