@@ -133,7 +133,8 @@ def simulate_four_bar(
         ``C`` moves with both links' elongation and bending shortening, both chords follow it
         and its acceleration loads both links at every instant, solved as a fixed point; adds
         ``coupling_passes`` (N,), the propagations each design needed. Closer to a geometrically
-        exact code and 5-6 times the cost (``docs/validation.md``, ``benchmarks/coupled.py``).
+        exact code and 4-6 times the cost at 8 elements, 6-11 at 2 (``docs/model.md``,
+        ``benchmarks/coupled.py``).
 
     Returns
     -------
