@@ -112,6 +112,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Simulate one design; print its peaks, natural frequencies, buckling ratio and "
                                    "validity; with --out write responses (CSV, JSON) and a figure.")
     s.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    s.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
+                   help="a linkage of your own, described in a TOML file (docs/linkages.md), instead of MECHANISM")
     s.add_argument("--design", nargs="+", metavar="VALUE",
                    help="design in paper units: all values in order (slider-crank: l2,l3 mm, rho kg/m^3, E Pa, h,a mm;"
                         " four-bar: l1,l2,l3,l4 mm) or NAME=VALUE pairs (the others keep Table I's); "
@@ -189,7 +191,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _settings(args) -> dict:
     """The settings a command line gives explicitly (flags not given are left out)."""
-    skip = {"command", "config", "target", "target_design", "paper_model", "directory", *_MODEL_DESTS}
+    skip = {"command", "config", "target", "target_design", "paper_model", "directory", "mechanism_file",
+            *_MODEL_DESTS}
     out = {k: v for k, v in vars(args).items() if k not in skip and v is not None}
     if getattr(args, "paper_model", None):
         if getattr(args, "model", None) == "full":
@@ -233,6 +236,10 @@ def _write(config, results, bar):
 
 
 def _cmd_simulate(args):
+    if getattr(args, "mechanism_file", None) is not None:
+        from ._linkage import simulate_linkage_file
+
+        return simulate_linkage_file(args)
     config = make_config("simulate", _settings(args), config_file=args.config)
     if config["out"] is not None:
         plan_output(config["out"], config["force"])  # refuse now, not after the run

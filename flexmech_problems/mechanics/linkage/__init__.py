@@ -10,6 +10,8 @@ from ._kinematics import linkage_assembly, linkage_kinematics
 from ._model import KINDS, RRP, RRR, Crank, Ground, Link, Linkage, Variable
 from ._paper import FOUR_BAR_LINKAGE, SLIDER_CRANK_LINKAGE, as_four_bar_responses, as_slider_crank_responses
 from ._run import simulate_linkage
+from ._spec import MODEL_OPTIONS, LinkageSpec, linkage_spec, response_table
+from ._toml import linkage_from_dict, load_linkage
 from .six_bar import SIX_BAR, SIX_BAR_UNITS, SIX_BAR_VARIABLES, simulate_six_bar
 
 __all__ = [
@@ -18,6 +20,8 @@ __all__ = [
     "Ground",
     "KINDS",
     "Link",
+    "LinkageSpec",
+    "MODEL_OPTIONS",
     "Linkage",
     "RRP",
     "RRR",
@@ -29,7 +33,11 @@ __all__ = [
     "as_four_bar_responses",
     "as_slider_crank_responses",
     "linkage_assembly",
+    "linkage_from_dict",
     "linkage_kinematics",
+    "linkage_spec",
+    "load_linkage",
+    "response_table",
     "simulate_linkage",
     "simulate_six_bar",
 ]
