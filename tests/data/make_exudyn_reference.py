@@ -146,6 +146,13 @@ FOUR_BAR_DESIGNS = {
     "FB2": [260, 80, 280, 220],
 }
 
+# six-bar [l1, l2, l3, l4, l5, l6, x6, y6] (mm): the four-bar plus link5 C-E and link6 F-E, E on
+# the left of C->F; every link with FB_MATERIAL. Written by --six-bar (coarse grid only).
+SIX_BAR_DESIGNS = {
+    "SB1": [285, 100, 250, 250, 220, 240, 100, 400],   # the example design (F above, left)
+    "SB2": [260, 80, 280, 220, 250, 200, 350, 300],    # F to the right of the four-bar
+}
+
 # reference solver settings
 REF = dict(n_el=32, dt=2.5e-6, rho_inf=0.95)
 REL_TOL = 1e-8
@@ -421,6 +428,140 @@ def run_four_bar(design, n_el, dt, rho_inf, E_factor=1.0):
     return ch, info
 
 
+def rigid_six_bar_positions(design, th2):
+    """Rigid six-bar: B, C as the four-bar, E (left of the directed line C->F), F."""
+    l1, l2, l3, l4, l5, l6, x6, y6 = [x * 1e-3 for x in design]
+    B, C, D = rigid_four_bar_positions(l1, l2, l3, l4, th2)
+    F = np.array([x6, y6])
+    dCF = F - C
+    d = np.linalg.norm(dCF, axis=-1)
+    u = dCF / d[..., None]
+    xa = (d**2 + l5**2 - l6**2) / (2 * d)
+    ya = np.sqrt(l5**2 - xa**2)
+    E = C + xa[..., None] * u + ya[..., None] * rot90(u)
+    return B, C, D, E, np.broadcast_to(F, B.shape)
+
+
+def rigid_six_bar_velocity(design, omega=OMEGA):
+    """Angular velocities at t = 0 of coupler, follower, link5 and link6 (linear solves of the
+    two velocity loops), checked against central finite differences of the positions."""
+    l1, l2, l3, l4 = [x * 1e-3 for x in design[:4]]
+    B, C, D, E, F = rigid_six_bar_positions(design, 0.0)
+    vB = l2 * omega * np.array([0.0, 1.0])
+    w3, w4 = np.linalg.solve(np.column_stack([rot90(C - B), -rot90(C - D)]), -vB)
+    vC = w4 * rot90(C - D)
+    w5, w6 = np.linalg.solve(np.column_stack([rot90(E - C), -rot90(E - F)]), -vC)
+    h = 1e-6
+    ang = []
+    for dth in (+h, -h):
+        Bp, Cp, Dp, Ep, Fp = rigid_six_bar_positions(design, dth)
+        ang.append([np.arctan2(*(q - p)[::-1]) for p, q in ((Bp, Cp), (Dp, Cp), (Cp, Ep), (Fp, Ep))])
+    fd = [(a - b) / (2 * h) * omega for a, b in zip(*ang)]
+    err = max(abs(w - f) for w, f in zip((w3, w4, w5, w6), fd))
+    assert err < 1e-6 * max(abs(w3), abs(w4), abs(w5), abs(w6), 1.0), (w3, w4, w5, w6, fd)
+    return (w3, w4, w5, w6), (B, C, D, E, F), float(err)
+
+
+def build_six_bar(design, n_el, E_factor=1.0):
+    m = FB_MATERIAL
+    E = m["E"] * E_factor
+    A, I = m["h"] * m["a"], m["a"] * m["h"]**3 / 12
+    (w3, w4, w5, w6), (B, C, D, Ej, F), _ = rigid_six_bar_velocity(design)
+    l2 = design[1] * 1e-3
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    ng = mbs.AddNode(NodePointGround(referenceCoordinates=[0, 0, 0]))
+    mg = coordinate_marker(mbs, ng, 0)
+    vB = np.array([0.0, l2 * OMEGA])
+    vC = w4 * rot90(C - D)
+    args = (n_el, m["rho"] * A, E * A, E * I)
+    cpl, _ = add_cable(mbs, B, C, vB, w3, *args)
+    fol, _ = add_cable(mbs, D, C, [0.0, 0.0], w4, *args)
+    l5, _ = add_cable(mbs, C, Ej, vC, w5, *args)
+    l6, _ = add_cable(mbs, F, Ej, [0.0, 0.0], w6, *args)
+    prescribe_crank_pin(mbs, mg, cpl[0], l2)
+    for nd in (fol[0], l6[0]):   # pins D and F to ground
+        for c in (0, 1):
+            mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[mg, coordinate_marker(mbs, nd, c)]))
+    constrain_equal(mbs, cpl[-1], fol[-1])   # pin C: coupler, follower ...
+    constrain_equal(mbs, cpl[-1], l5[0])     # ... and link5 (a compound joint)
+    constrain_equal(mbs, l5[-1], l6[-1])     # pin E
+    return SC, mbs, (cpl, fol, l5, l6), E * A
+
+
+def run_six_bar(design, n_el, dt, rho_inf, E_factor=1.0):
+    SC, mbs, (cpl, fol, l5, l6), EA = build_six_bar(design, n_el, E_factor)
+    OVT = exu.OutputVariableType
+    pos = lambda nd: node_sensor(mbs, nd, OVT.Position)
+    names = dict(coupler=cpl, follower=fol, link5=l5, link6=l6)
+    sen = {}
+    for k, nodes in names.items():
+        sen[k + "_s"], sen[k + "_m"], sen[k + "_e"] = pos(nodes[0]), pos(nodes[n_el // 2]), pos(nodes[-1])
+    atol = abs_tol(EA, n_el)
+    t0 = time.time()
+    solve(mbs, dt, rho_inf, atol)
+    cpu = time.time() - t0
+    g = {k: stored(mbs, s_, N_FINE, [0, 1]) for k, s_ in sen.items()}
+    l2 = design[1] * 1e-3
+    th = OMEGA * np.linspace(0.0, T_END, N_FINE)
+    ch = dict(crank_midpoint=0.5 * l2 * np.c_[np.cos(th), np.sin(th)], joint_C=g["coupler_e"],
+              joint_E=g["link5_e"])
+    for k in names:
+        dfl, ax = link_measures(g[k + "_s"], g[k + "_m"], g[k + "_e"])
+        ch[k + "_midpoint"] = g[k + "_m"]
+        ch[k + "_midpoint_deflection"] = dfl
+        ch[k + "_midpoint_axial"] = ax
+    info = dict(cpu_s=cpu, newton_absolute_tolerance=atol,
+                max_pin_C_mismatch=float(max(np.max(np.abs(g["coupler_e"] - g["follower_e"])),
+                                             np.max(np.abs(g["coupler_e"] - g["link5_s"])))),
+                max_pin_E_mismatch=float(np.max(np.abs(g["link5_e"] - g["link6_e"]))),
+                max_pin_F_error=float(np.max(np.abs(g["link6_s"] - np.array(design[6:8]) * 1e-3))))
+    return ch, info
+
+
+def six_bar_main(opt):
+    """--six-bar: the six-bar references (exudyn_SB*.npz, coarse grid) and their check file."""
+    ref = dict(REF) if not opt.quick else dict(n_el=8, dt=2e-5, rho_inf=0.95)
+    if opt.n_el:
+        ref["n_el"] = opt.n_el
+    t_start = time.time()
+    stride = (N_FINE - 1) // (N_COARSE - 1)
+    report = dict(settings=dict(ref, integrator="generalized-alpha (Exudyn, index 3)",
+                                newton_relative_tolerance=REL_TOL,
+                                newton_absolute_tolerance="4e-13*EA*max(1,n_el/32)",
+                                material=FB_MATERIAL, exudyn_version=exu.__version__), designs={})
+    for did, design in SIX_BAR_DESIGNS.items():
+        ch, info = run_six_bar(design, ref["n_el"], ref["dt"], ref["rho_inf"])
+        print(f"done {did} ({ref['n_el']} elements): {info['cpu_s']:.1f} s", flush=True)
+        _, _, err = rigid_six_bar_velocity(design)
+        rep = dict(cpu_s=info["cpu_s"], constraint_checks={k: v for k, v in info.items() if k.startswith("max_")},
+                   rigid_velocity_t0_fd_difference=err,
+                   peaks_abs_max={k: float(np.max(np.abs(v))) for k, v in ch.items()})
+        if not opt.no_checks:
+            half, ih = run_six_bar(design, ref["n_el"] // 2, ref["dt"], ref["rho_inf"])
+            print(f"done {did} ({ref['n_el'] // 2} elements): {ih['cpu_s']:.1f} s", flush=True)
+            rep["nrms_elements_%d_vs_%d" % (ref["n_el"] // 2, ref["n_el"])] = compare(half, ch)
+            rep["cpu_s_checks"] = dict(elements=ih["cpu_s"])
+        report["designs"][did] = rep
+        if opt.quick:
+            continue
+        data = dict(t=np.linspace(0.0, T_END, N_COARSE), design=np.asarray(design, float), design_id=did,
+                    mechanism="six_bar", n_elements=ref["n_el"], dt=ref["dt"],
+                    integrator="exudyn generalized-alpha, index-3 constraints", spectral_radius=ref["rho_inf"],
+                    newton_relative_tolerance=REL_TOL, newton_absolute_tolerance=info["newton_absolute_tolerance"],
+                    omega=OMEGA, t_end=T_END, exudyn_version=exu.__version__, **FB_MATERIAL)
+        for k, v in ch.items():
+            data[k] = v[::stride]
+        np.savez_compressed(os.path.join(opt.out, f"exudyn_{did}.npz"), **data)
+    report["wall_time_s"] = time.time() - t_start
+    txt = json.dumps(report, indent=1)
+    if not opt.quick:
+        with open(os.path.join(opt.out, "exudyn_six_bar_convergence.json"), "w") as fh:
+            fh.write(txt + "\n")
+    print(txt)
+    return 0
+
+
 # ---------------------------------------------------------------------------------
 # comparison helpers
 # ---------------------------------------------------------------------------------
@@ -556,7 +697,12 @@ def main():
     ap.add_argument("--no-checks", action="store_true")
     ap.add_argument("--quick", action="store_true", help="coarse smoke test; writes nothing")
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
+    ap.add_argument("--six-bar", action="store_true",
+                    help="only the six-bar references (exudyn_SB*.npz, exudyn_six_bar_convergence.json)")
+    ap.add_argument("--n-el", type=int, default=0, help="--six-bar: elements per link (default 32)")
     opt = ap.parse_args()
+    if opt.six_bar:
+        return six_bar_main(opt)
 
     ref = dict(REF)
     if opt.quick:

@@ -1,7 +1,7 @@
 """Closed-form rigid kinematics of a linkage, dyad by dyad, batched over designs (SI).
 
 Inputs broadcast like :mod:`flexmech_problems.mechanics.kinematics`: dimensions of shape ``(N,)``
-against crank angles of shape ``(n_t, 1)`` give ``(n_t, N)`` arrays. The formulas per dyad are the
+against times of shape ``(n_t, 1)`` give ``(n_t, N)`` arrays. The formulas per dyad are the
 four-bar's and the slider-crank's of that module written for any placement of the dyad's joints,
 so that the paper's two mechanisms come out of the same arithmetic.
 """
@@ -51,7 +51,7 @@ def _unit(angle_deg):
     return np.cos(g), np.sin(g)
 
 
-def linkage_kinematics(linkage: Linkage, geo: dict, theta, omega: float) -> dict:
+def linkage_kinematics(linkage: Linkage, geo: dict, t, omega: float) -> dict:
     """Positions, velocities and accelerations of every joint; angle cosines, rates of every link.
 
     Parameters
@@ -59,8 +59,9 @@ def linkage_kinematics(linkage: Linkage, geo: dict, theta, omega: float) -> dict
     linkage : Linkage
     geo : dict
         From :func:`resolve` (m).
-    theta : ndarray, shape (n_t, 1)
-        Crank angles in rad (the crank's ``phase`` is added).
+    t : ndarray, shape (n_t, 1)
+        Times in s; the crank angle is ``omega t + phase`` (with ``omega = 1`` rad/s, ``t`` is
+        the crank angle itself).
     omega : float
         Crank rate in rad/s.
 
@@ -76,10 +77,10 @@ def linkage_kinematics(linkage: Linkage, geo: dict, theta, omega: float) -> dict
     joints, links, sliders = {}, {}, {}
     for g in linkage.grounds:
         gx, gy = geo["ground"][g.name]
-        z = np.zeros(np.broadcast_shapes(np.shape(theta), gx.shape))
+        z = np.zeros(np.broadcast_shapes(np.shape(t), gx.shape))
         joints[g.name] = {"p": (gx + z, gy + z), "v": (z, z), "a": (z, z)}
     ck = linkage.crank
-    th2 = omega * theta if ck.phase == 0.0 else omega * theta + ck.phase
+    th2 = omega * t if ck.phase == 0.0 else omega * t + ck.phase
     c2, s2 = np.cos(th2), np.sin(th2)
     l2 = geo["length"][ck.link]
     px, py = geo["ground"][ck.pivot]

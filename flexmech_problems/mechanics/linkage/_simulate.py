@@ -47,7 +47,7 @@ def _slider_dyads(linkage, slider):
 
 
 def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider, initial_state_kind,
-                   geometric_stiffness, rotating_frame):
+                   geometric_stiffness, rotating_frame, correction_passes=1):
     """One batch of designs (``geo`` from ``resolve``); returns named per-design arrays."""
     # layout: time first, design last (see slider_crank._simulate_chunk)
     h = grid.h
@@ -143,31 +143,33 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
         gone = diverged(q, scale) & ~unstable
         unstable = unstable | gone
         if linkage.joint_force_correction:
-            qdd = np.where(unstable, 0.0, qdd)
             # The links' elastic transverse inertia adds to the joint forces, and through the joints'
-            # geometry to the links' axial forces; a second pass feeds the first pass's accelerations
-            # into the geometric stiffness (one Picard step on a small correction, as the four-bar)
-            moments, resultants = {}, {}
-            for nm in linkage.dyad_links:
-                zero = 0.0 * data[nm]["m"]
-                moments[nm], resultants[nm] = zero, (zero, zero)
-            for j, nm in enumerate(flex):
-                lk = data[nm]
-                qb = qdd[:, j * mb : (j + 1) * mb]
-                moments[nm] = at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[1], qb))
-                fn = at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[0], qb))
-                resultants[nm] = (-fn * lk["s"], fn * lk["c"])
-            dfe, _ = pin_forces(linkage, k, moments, resultants, {})
-            for nm in flex:
-                lk = data[nm]
-                lk["N"] = lk["N"].copy()
-                lk["N"][:, 0] += dfe[nm]
-            ps = [data[nm]["N"] / (data[nm]["rho_a"] * data[nm]["L"] ** 2) for nm in flex]
-            q, qd, qdd = solve(ps)
-            tipped = diverged(q, scale) & ~unstable
-            if tipped.any():  # designs the correction tipped over: rerun without their axial force
-                unstable = unstable | tipped
+            # geometry to the links' axial forces; a further pass feeds the last pass's
+            # accelerations into the geometric stiffness (Picard steps on the correction)
+            rigid_n = {nm: data[nm]["N"] for nm in flex}
+            for _ in range(correction_passes):
+                qdd = np.where(unstable, 0.0, qdd)
+                moments, resultants = {}, {}
+                for nm in linkage.dyad_links:
+                    zero = 0.0 * data[nm]["m"]
+                    moments[nm], resultants[nm] = zero, (zero, zero)
+                for j, nm in enumerate(flex):
+                    lk = data[nm]
+                    qb = qdd[:, j * mb : (j + 1) * mb]
+                    moments[nm] = at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[1], qb))
+                    fn = at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[0], qb))
+                    resultants[nm] = (-fn * lk["s"], fn * lk["c"])
+                dfe, _ = pin_forces(linkage, k, moments, resultants, {})
+                for nm in flex:
+                    lk = data[nm]
+                    lk["N"] = rigid_n[nm].copy()
+                    lk["N"][:, 0] += dfe[nm]
+                ps = [data[nm]["N"] / (data[nm]["rho_a"] * data[nm]["L"] ** 2) for nm in flex]
                 q, qd, qdd = solve(ps)
+                tipped = diverged(q, scale) & ~unstable
+                if tipped.any():  # designs the correction tipped over: rerun without their axial force
+                    unstable = unstable | tipped
+                    q, qd, qdd = solve(ps)
         elif gone.any():  # parametrically unstable under its axial force: masked, rerun bounded
             q, qd, qdd = solve(ps)
     sel = grid.output_nodes
