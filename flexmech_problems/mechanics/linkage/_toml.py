@@ -84,8 +84,8 @@ def linkage_from_dict(data: dict, source: str = "linkage") -> Linkage:
     where = source
 
     def fail(key, value, allowed):
-        raise ValueError(f"{where}: {key} = {fmt(value) if not isinstance(value, (dict, list)) else value!r} "
-                         f"is not allowed: {allowed}")
+        shown = fmt(value) if not isinstance(value, (dict, list)) else repr(value)
+        raise ValueError(f"{where}: {key} = {shown} is not allowed: {allowed}")
 
     if not isinstance(data, dict):
         fail("(top level)", data, "a table")
