@@ -189,9 +189,15 @@ def linkage_assembly(linkage: Linkage, geo: dict, margin: float = 1e-9):
     lc = geo["length"][ck.link]
     pvx, pvy = geo["ground"][ck.pivot]
     grounds = {g.name for g in linkage.grounds}
-    theta = np.linspace(0.0, 2 * np.pi, ASSEMBLY_SAMPLES, endpoint=False)[:, None]
+    def closed_form(d):
+        ends = {d.first, d.second} if isinstance(d, RRR) else {d.first}
+        return ck.joint in ends and (ends - {ck.joint}) <= grounds
+
+    kin = None
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        kin = linkage_kinematics(linkage, geo, theta, 1.0)
+        if not all(closed_form(d) for d in linkage.dyads):  # sampled over the turn
+            theta = np.linspace(0.0, 2 * np.pi, ASSEMBLY_SAMPLES, endpoint=False)[:, None]
+            kin = linkage_kinematics(linkage, geo, theta, 1.0)
         for d in linkage.dyads:
             if isinstance(d, RRR):
                 la, lb = geo["length"][d.first_link], geo["length"][d.second_link]
@@ -230,8 +236,9 @@ def linkage_assembly(linkage: Linkage, geo: dict, margin: float = 1e-9):
                     off = np.abs((ax_ - gx) * uy - (ay_ - gy) * ux).max(axis=0)
                 flag(~(off < ll - tol), f"dyad {d.joint!r}: {d.link} is not longer than the largest distance of "
                      f"{d.first} from the guide: the slider cannot follow a full turn")
-        finite = np.ones(n, dtype=bool)
-        for j in kin["joints"].values():
-            finite &= np.all(np.isfinite(j["p"][0]) & np.isfinite(j["p"][1]), axis=0)
-    flag(~finite, "the rigid kinematics are not finite over the turn: the linkage does not assemble")
+        if kin is not None:
+            finite = np.ones(n, dtype=bool)
+            for j in kin["joints"].values():
+                finite &= np.all(np.isfinite(j["p"][0]) & np.isfinite(j["p"][1]), axis=0)
+            flag(~finite, "the rigid kinematics are not finite over the turn: the linkage does not assemble")
     return ok, reason

@@ -33,10 +33,12 @@ from ..sections import rod_section
 from ..slider_crank import slider_guide_rates
 from ..stress import link_mass, link_stress
 from ._dynamics import joint_displacements, pin_forces
-from ._kinematics import ASSEMBLY_SAMPLES, linkage_kinematics
+from ._kinematics import linkage_kinematics
 from ._model import RRP, Linkage
 
 __all__ = ["simulate_chunk"]
+
+_AVERAGE_SAMPLES = 256  # crank angles of the turn average of an elastic slider's mass
 
 
 def _slider_dyads(linkage, slider):
@@ -263,9 +265,10 @@ def _turn_average_inverse_cos2(linkage, geo, d):
     """Average over a crank turn of ``1 / cos^2(th - gamma)`` of an RRP link (N,).
 
     The trapezoidal rule on a periodic analytic function converges geometrically: at
-    :data:`ASSEMBLY_SAMPLES` points it is exact to rounding (for the slider-crank it reproduces
-    the closed form ``1 / sqrt(1 - (l2 / l3)^2)``).
+    :data:`_AVERAGE_SAMPLES` points it is exact to rounding (for the slider-crank it reproduces
+    the closed form ``1 / sqrt(1 - (l2 / l3)^2)``; its error falls like ``q^(M/2)``,
+    ``q = (1 - c) / (1 + c)``, ``c = sqrt(1 - (l2/l3)^2)``: below 1e-40 at l2 / l3 = 0.5).
     """
-    theta = np.linspace(0.0, 2 * np.pi, ASSEMBLY_SAMPLES, endpoint=False)[:, None]
+    theta = np.linspace(0.0, 2 * np.pi, _AVERAGE_SAMPLES, endpoint=False)[:, None]
     cg = linkage_kinematics(linkage, geo, theta, 1.0)["sliders"][d.joint]["cg"]
     return np.mean(1.0 / cg**2, axis=0)
