@@ -114,6 +114,7 @@ def simulate_linkage(
     initial_state: str = "quasi-static",
     geometric_stiffness: bool = True,
     rotating_frame: bool = True,
+    joint_shortening: bool = False,
     max_step: float | None = 4e-3,
     link_properties: npt.ArrayLike | None = None,
 ) -> Responses:
@@ -144,6 +145,13 @@ def simulate_linkage(
         See :func:`simulate_slider_crank`.
     geometric_stiffness, rotating_frame : bool
         See :func:`simulate_four_bar` (defaults True).
+    joint_shortening : bool
+        Move the joints with the flexible links' second-order chord shortening
+        ``(1/2) int w'^2 dx`` and load the links hung from them with its acceleration (one
+        Picard step; default False, as the specialised simulators). A coupler bending at
+        ``f`` shortens at ``2 f`` and shakes what hangs from its joints: against Exudyn it brings
+        the six-bar's hung dyad within 2 % where its own bending is not near twice another
+        link's frequency, and the four-bar's follower from 1.16 % to 0.75 % (docs/linkages.md).
     max_step : float
         Largest internal step in s (default 4e-3).
     link_properties : array_like, shape (N, n_links, 4) or (n_links, 4), optional
@@ -188,6 +196,7 @@ def simulate_linkage(
     check_choice(initial_state, "initial_state", ("quasi-static", "undeformed"))
     geometric_stiffness = check_bool(geometric_stiffness, "geometric_stiffness")
     rotating_frame = check_bool(rotating_frame, "rotating_frame")
+    joint_shortening = check_bool(joint_shortening, "joint_shortening")
     max_step = check_positive_scalar(max_step, "max_step", "s")
     t, dt, n_pre = check_time_grid(default_time_grid() if t is None else t)
     grid = internal_grid(dt, n_pre, t.size, max_step)
@@ -218,7 +227,7 @@ def simulate_linkage(
     if link_properties is not None:
         props = _link_properties(link_properties, x.shape[0], linkage.dyad_links)
         geo["props"] = {nm: props[:, j] for j, nm in enumerate(linkage.dyad_links)}
-    opts = (omega, zeta, n_el, slider, initial_state, geometric_stiffness, rotating_frame)
+    opts = (omega, zeta, n_el, slider, initial_state, geometric_stiffness, rotating_frame, joint_shortening)
     # a design far outside real mechanisms can overflow: its row is masked below as not finite
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         parts = [simulate_chunk(linkage, _rows(geo, slice(i, i + _CHUNK)), grid, *opts)

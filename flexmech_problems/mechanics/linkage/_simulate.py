@@ -17,6 +17,7 @@ import numpy as np
 from .. import beam
 from .._link import (
     DIVERGENCE_SCALE,
+    rate,
     at_all_nodes,
     axial_force_coefficients,
     buckling,
@@ -39,6 +40,12 @@ from ._model import RRP, Linkage
 __all__ = ["simulate_chunk"]
 
 _AVERAGE_SAMPLES = 256  # crank angles of the turn average of an elastic slider's mass
+# Picard steps of the elastic joint-force correction (one, as simulate_four_bar: on the six-bar
+# against Exudyn a second moves the deflection errors by below 2e-3 of their values and the
+# iteration has converged by the third) and of the joint-shortening load (one: a second changes
+# the same figures by below 1e-3)
+_CORRECTION_PASSES = 1
+_SHORTENING_PASSES = 1
 
 
 def _slider_dyads(linkage, slider):
@@ -49,7 +56,7 @@ def _slider_dyads(linkage, slider):
 
 
 def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider, initial_state_kind,
-                   geometric_stiffness, rotating_frame, correction_passes=1):
+                   geometric_stiffness, rotating_frame, joint_shortening=False):
     """One batch of designs (``geo`` from ``resolve``); returns named per-design arrays."""
     # layout: time first, design last (see slider_crank._simulate_chunk)
     h = grid.h
@@ -123,7 +130,8 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
     ma = [w.shape[0] for w in omegas_a]
     off_a = np.concatenate([[0], np.cumsum(ma)]) + len(flex) * mb
     w_all = np.concatenate(omegas_b + omegas_a, axis=0)
-    load = np.concatenate(loads_b + loads_a, axis=1)
+    base_load = np.concatenate(loads_b + loads_a, axis=1)
+    extra_load = None
     ratios = [buckling(wb, pl, bb.geometric, check=geometric_stiffness) for wb, pl in zip(omegas_b, ps)]
     geo_g = bb.geometric if geometric_stiffness else None
     unstable = np.zeros(n, bool)
@@ -134,6 +142,7 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
     scale = DIVERGENCE_SCALE * np.min([data[nm]["L"] for nm in flex], axis=0)
 
     def solve(p_links):
+        load = base_load if extra_load is None else base_load + extra_load
         coupling = link_coupling(
             [(j * mb, geo_g, without(p_links[j], unstable), k["links"][nm]["w"] if rotating_frame else None)
              for j, nm in enumerate(flex)], mb, h)
@@ -149,7 +158,7 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
             # geometry to the links' axial forces; a further pass feeds the last pass's
             # accelerations into the geometric stiffness (Picard steps on the correction)
             rigid_n = {nm: data[nm]["N"] for nm in flex}
-            for _ in range(correction_passes):
+            for _ in range(_CORRECTION_PASSES):
                 qdd = np.where(unstable, 0.0, qdd)
                 moments, resultants = {}, {}
                 for nm in linkage.dyad_links:
@@ -174,6 +183,33 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
                     q, qd, qdd = solve(ps)
         elif gone.any():  # parametrically unstable under its axial force: masked, rerun bounded
             q, qd, qdd = solve(ps)
+    if joint_shortening:
+        # A bent link's chord shortens by (1/2) int w'^2 dx (second order): the joints it holds
+        # move, and a link hung from them feels their acceleration, e.g. the coupler's
+        # shortening at twice its bending frequency shakes a dyad hung from C. Fed back as a
+        # load on the dependent links' bending modes (a Picard step on the first pass's response:
+        # a second changes the six-bar's Exudyn comparison by below 1e-3 of its figures). The
+        # chord change also enters the joints' paths below
+        for _ in range(_SHORTENING_PASSES):
+            short = {nm: -quadratic((bb.geometric[0],), q[:, j * mb : (j + 1) * mb])[0] / (2 * data[nm]["L"])
+                     for j, nm in enumerate(flex)}
+            moved = joint_displacements(linkage, k, slice(1, 1 + q.shape[0]), short, {})
+            acc = {jn: tuple(at_all_nodes(rate(rate(np.broadcast_to(v, q[:, 0].shape), h), h)) for v in xy)
+                   for jn, xy in moved.items()}
+            extra = np.zeros_like(base_load)
+            for j, nm in enumerate(flex):
+                lk = data[nm]
+                (asx, asy), (aex, aey) = acc[lk["start"]], acc[lk["end"]]
+                dt0 = -asx * lk["s"] + asy * lk["c"]
+                dt1 = -(aex - asx) * lk["s"] + (aey - asy) * lk["c"]
+                extra[:, j * mb : (j + 1) * mb] = -(dt0[:, None] * col(bb.load[0]) + dt1[:, None] * col(bb.load[1]))
+            extra_load = extra
+            q, qd, qdd = solve(ps)
+            if geometric_stiffness:
+                tipped = diverged(q, scale) & ~unstable
+                if tipped.any():  # the shaking tipped a design over: masked, rerun bounded
+                    unstable = unstable | tipped
+                    q, qd, qdd = solve(ps)
     sel = grid.output_nodes
     q, qd, qdd = q[sel], qd[sel], qdd[sel]  # (n_t, m, N)
     node = slice(sel.start + 1, sel.stop + 1, sel.step)  # kinematics arrays start at t = -h
@@ -194,6 +230,11 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
             lk["u_end"] = u
             shift[d.joint] = slider_guide_rates(u, ud, udd, sl["cg"][node], sl["sg"][node], kl["w"][node],
                                                 kl["al"][node])
+    if joint_shortening:
+        for j, nm in enumerate(flex):
+            if nm in elong:
+                chord = quadratic((bb.geometric[0],), q[:, j * mb : (j + 1) * mb])[0] / (2 * data[nm]["L"])
+                elong[nm] = elong[nm] - chord
     disp = joint_displacements(linkage, k, node, elong, {j: r[0] for j, r in shift.items()})
 
     tr = np.transpose
