@@ -73,6 +73,7 @@ nav:
   - Guide:
       - The model: model.md
       - Validation: validation.md
+      - Linkages and the six-bar: linkages.md
       - Synthesis problems: problems.md
       - Fixed weights or a Pareto front: pareto.md
       - Well-posed synthesis and design problems: well_posed.md

@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PUBLIC_MODULES = [
     "flexmech_problems",
     "flexmech_problems.mechanics",
+    "flexmech_problems.mechanics.linkage",
     "flexmech_problems.synthesis",
     "flexmech_problems.problems",
     "flexmech_problems.algorithms",

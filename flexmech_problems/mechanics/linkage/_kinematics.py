@@ -12,6 +12,11 @@ import numpy as np
 
 from ._model import RRP, RRR, Linkage
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
 __all__ = ["resolve", "linkage_kinematics", "linkage_assembly", "ASSEMBLY_SAMPLES"]
 
 #: crank angles per turn at which the assembly of a dyad not hung between the crank pin and the
@@ -51,7 +56,7 @@ def _unit(angle_deg):
     return np.cos(g), np.sin(g)
 
 
-def linkage_kinematics(linkage: Linkage, geo: dict, t, omega: float) -> dict:
+def linkage_kinematics(linkage: Linkage, geo: dict, t: npt.ArrayLike, omega: float) -> dict:
     """Positions, velocities and accelerations of every joint; angle cosines, rates of every link.
 
     Parameters
@@ -74,7 +79,10 @@ def linkage_kinematics(linkage: Linkage, geo: dict, t, omega: float) -> dict:
         position along the guide from its pivot (m) and its rates, and ``"cg", "sg"``, the cosine
         and sine of the link's angle from the guide; ``th2``, the crank angle (rad).
     """
-    joints, links, sliders = {}, {}, {}
+    joints: dict = {}
+    links: dict = {}
+    sliders: dict = {}
+    t = np.asarray(t, dtype=float)
     for g in linkage.grounds:
         gx, gy = geo["ground"][g.name]
         z = np.zeros(np.broadcast_shapes(np.shape(t), gx.shape))
@@ -159,7 +167,8 @@ def _rrp(d: RRP, joints, links, sliders, geo):
                         "u": (ux, uy)}
 
 
-def linkage_assembly(linkage: Linkage, geo: dict, margin: float = 1e-9):
+def linkage_assembly(linkage: Linkage, geo: dict,
+                     margin: float = 1e-9) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.object_]]:
     """Whether each design assembles in its declared branches for a whole crank turn, and why not.
 
     A dyad hung between the crank pin and a ground pivot is checked in closed form (the distance
@@ -216,6 +225,7 @@ def linkage_assembly(linkage: Linkage, geo: dict, margin: float = 1e-9):
                          f"dyad {d.joint!r}: {d.first_link} + {d.second_link} is not above the farthest distance "
                          "between its ends: the links cannot reach")
                     continue
+                assert kin is not None  # sampled: computed above
                 (ax_, ay_), (bx_, by_) = kin["joints"][d.first]["p"], kin["joints"][d.second]["p"]
                 dist = np.hypot(bx_ - ax_, by_ - ay_)
                 flag(~np.all(dist < la + lb - tol, axis=0),
@@ -232,6 +242,7 @@ def linkage_assembly(linkage: Linkage, geo: dict, margin: float = 1e-9):
                 if d.first == ck.joint:
                     off = np.abs((pvx - gx) * uy - (pvy - gy) * ux) + lc
                 else:
+                    assert kin is not None  # sampled: computed above
                     ax_, ay_ = kin["joints"][d.first]["p"]
                     off = np.abs((ax_ - gx) * uy - (ay_ - gy) * ux).max(axis=0)
                 flag(~(off < ll - tol), f"dyad {d.joint!r}: {d.link} is not longer than the largest distance of "

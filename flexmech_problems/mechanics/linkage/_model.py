@@ -57,6 +57,7 @@ class Variable:
 
     @property
     def unit(self) -> str:
+        """The variable's unit, fixed by its kind (mm, kg/m^3 or Pa)."""
         return KINDS[self.kind]
 
 
@@ -99,6 +100,7 @@ class RRR:
 
     @property
     def links(self) -> tuple[str, str]:
+        """The dyad's two links, first then second."""
         return (self.first_link, self.second_link)
 
 
@@ -119,6 +121,7 @@ class RRP:
 
     @property
     def links(self) -> tuple[str]:
+        """The dyad's one link."""
         return (self.link,)
 
 
@@ -181,10 +184,12 @@ class Linkage:
     # -- what the layers above read -------------------------------------------------------
     @property
     def variable_names(self) -> tuple[str, ...]:
+        """The design vector's column names, in order."""
         return tuple(v.name for v in self.variables)
 
     @property
     def units(self) -> tuple[str, ...]:
+        """The design vector's units, in order."""
         return tuple(v.unit for v in self.variables)
 
     @property
@@ -193,6 +198,8 @@ class Linkage:
         return tuple(name for d in self.dyads for name in d.links)
 
     def link(self, name: str) -> Link:
+        """The declared material and section of a dyad link (a flexible link with the call's
+        options when it is not declared)."""
         for lk in self.links:
             if lk.name == name:
                 return lk
@@ -200,6 +207,7 @@ class Linkage:
 
     @property
     def flexible_links(self) -> tuple[str, ...]:
+        """The flexible dyad links, in dyad order (their modes come in this order)."""
         return tuple(n for n in self.dyad_links if self.link(n).flexible)
 
     @property
@@ -209,6 +217,7 @@ class Linkage:
 
     @property
     def sliders(self) -> tuple[str, ...]:
+        """The slider joints of the RRP dyads."""
         return tuple(d.joint for d in self.dyads if isinstance(d, RRP))
 
     def lengths(self, link: str) -> Value:

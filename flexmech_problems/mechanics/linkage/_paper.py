@@ -11,6 +11,11 @@ from __future__ import annotations
 from ...data import paper_tables
 from ._model import RRP, RRR, Crank, Ground, Link, Linkage, Variable
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..responses import Responses
+
 __all__ = ["FOUR_BAR_LINKAGE", "SLIDER_CRANK_LINKAGE", "as_slider_crank_responses", "as_four_bar_responses"]
 
 _TABLES = paper_tables()
@@ -52,7 +57,7 @@ _SC_NAMES = {"rod_bending_frequencies": "bending_frequencies", "rod_axial_freque
 _SC_DROP = ("joint_slider", "joint_slider_force", "crank_midpoint")
 
 
-def as_slider_crank_responses(r):
+def as_slider_crank_responses(r: Responses) -> Responses:
     """The general path's responses of :data:`SLIDER_CRANK_LINKAGE` under the names of
     :func:`simulate_slider_crank` (the same Responses object, renamed in place)."""
     for old, new in _SC_NAMES.items():
@@ -62,7 +67,7 @@ def as_slider_crank_responses(r):
     return r
 
 
-def as_four_bar_responses(r):
+def as_four_bar_responses(r: Responses) -> Responses:
     """The general path's responses of :data:`FOUR_BAR_LINKAGE` under the names of
     :func:`simulate_four_bar` (the pin force at ``C`` is dropped)."""
     r.pop("joint_C_force", None)

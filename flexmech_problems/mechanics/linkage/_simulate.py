@@ -215,7 +215,8 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
     node = slice(sel.start + 1, sel.stop + 1, sel.step)  # kinematics arrays start at t = -h
 
     # elongations delta = int N / (E A) dx of links held at both ends; sliders' elastic shift
-    elong, shift, rates = {}, {}, {}
+    elong: dict = {}
+    shift: dict = {}
     for j, nm in enumerate(flex):
         lk = data[nm]
         if lk["end_a"] is None:
