@@ -14,7 +14,7 @@ import warnings
 import numpy as np
 
 from ..mechanics.linkage import linkage_spec, load_linkage
-from ..runs._config import InputError
+from ..runs._config import DEFAULT_MODEL, InputError
 from ..runs._outdir import atomic_directory, plan_output
 
 __all__ = ["simulate_linkage_file"]
@@ -68,8 +68,13 @@ def simulate_linkage_file(args) -> int:
         spec = linkage_spec(load_linkage(args.mechanism_file))
     except ValueError as exc:
         raise InputError(f"--mechanism: {exc}") from None
-    x = _design(spec, args.design)
-    options = dict(_PAPER) if (args.model == "paper" or args.paper_model) else {}
+    values = [v for item in (args.design or []) for v in item.split(",") if v]  # "1,2" or "1 2"
+    x = _design(spec, values)
+    # the command line's one default model (runs.DEFAULT_MODEL), as for the built-in mechanisms
+    model = "paper" if args.paper_model else (args.model or DEFAULT_MODEL)
+    if args.paper_model and args.model == "full":
+        raise InputError("--paper-model contradicts --model full; give one of them")
+    options = dict(_PAPER) if model == "paper" else {}
     options.update({k: getattr(args, k) for k in _MODEL_FLAGS if getattr(args, k, None) is not None})
     out = plan_output(args.out, bool(args.force)) if args.out is not None else None
     with warnings.catch_warnings(record=True) as caught:
@@ -82,6 +87,7 @@ def simulate_linkage_file(args) -> int:
         print(f"warning: {w.message}")
     doc = _summary(spec, x, r, options)
     doc["file"] = str(args.mechanism_file)
+    doc["model"] = model
     print(_format(doc), flush=True)
     if out is not None:
         with atomic_directory(out, replace=bool(args.force)) as tmp:
@@ -107,7 +113,9 @@ def _summary(spec, x, r, options):
 
 
 def _format(doc):
+    opts = ", ".join(f"{k}={v}" for k, v in doc["model_options"].items()) or "defaults"
     lines = [f"{doc['mechanism']}: " + ", ".join(f"{k} = {v:g} {doc['units'][k]}" for k, v in doc["design"].items()),
+             f"model: {doc['model']} ({opts})",
              f"valid: {'yes' if doc['valid'] else 'no: ' + doc['reason']}"]
     for k, v in doc["peaks_m"].items():
         what = "peak |deflection|" if k.endswith("_deflection") else "largest |x| or |y|"

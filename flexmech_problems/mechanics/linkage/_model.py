@@ -159,6 +159,9 @@ class Linkage:
         Feed the flexible links' elastic inertia back into the joint forces and axial loads when the
         model has geometric stiffness (the four-bar does; the slider-crank leaves it out, a change
         below 4e-4 there: docs/validation.md).
+    joint_shortening : bool
+        The default of :func:`simulate_linkage`'s option of that name (False: as the specialised
+        simulators; the six-bar declares True).
     reference_designs : dict of str to tuple of float
         Named example designs, in the variables' units.
     description : str
@@ -171,6 +174,7 @@ class Linkage:
     dyads: tuple[RRR | RRP, ...]
     links: tuple[Link, ...] = ()
     joint_force_correction: bool = True
+    joint_shortening: bool = False
     reference_designs: dict = field(default_factory=dict)
     description: str = ""
 

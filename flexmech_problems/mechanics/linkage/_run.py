@@ -114,7 +114,7 @@ def simulate_linkage(
     initial_state: str = "quasi-static",
     geometric_stiffness: bool = True,
     rotating_frame: bool = True,
-    joint_shortening: bool = False,
+    joint_shortening: bool | None = None,
     max_step: float | None = 4e-3,
     link_properties: npt.ArrayLike | None = None,
 ) -> Responses:
@@ -145,8 +145,9 @@ def simulate_linkage(
         See :func:`simulate_slider_crank`.
     geometric_stiffness, rotating_frame : bool
         See :func:`simulate_four_bar` (defaults True).
-    joint_shortening : bool
-        Move the joints with the flexible links' second-order chord shortening
+    joint_shortening : bool, optional
+        Default: the linkage's ``joint_shortening`` (False for the paper's two, True for the
+        six-bar). Move the joints with the flexible links' second-order chord shortening
         ``(1/2) int w'^2 dx`` and load the links hung from them with its acceleration (one
         Picard step; default False, as the specialised simulators). A coupler bending at
         ``f`` shortens at ``2 f`` and shakes what hangs from its joints: against Exudyn it brings
@@ -196,7 +197,8 @@ def simulate_linkage(
     check_choice(initial_state, "initial_state", ("quasi-static", "undeformed"))
     geometric_stiffness = check_bool(geometric_stiffness, "geometric_stiffness")
     rotating_frame = check_bool(rotating_frame, "rotating_frame")
-    joint_shortening = check_bool(joint_shortening, "joint_shortening")
+    joint_shortening = check_bool(linkage.joint_shortening if joint_shortening is None else joint_shortening,
+                                  "joint_shortening")
     max_step = check_positive_scalar(max_step, "max_step", "s")
     t, dt, n_pre = check_time_grid(default_time_grid() if t is None else t)
     grid = internal_grid(dt, n_pre, t.size, max_step)

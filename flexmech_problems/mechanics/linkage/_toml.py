@@ -23,6 +23,9 @@ The format (``docs/linkages.md``; examples in ``studies/linkages/``)::
     flexible = true
     [designs]                # optional reference designs
     example = [285, 100, 250, 250]
+
+Top-level options: ``joint_force_correction`` (default true) and ``joint_shortening`` (default
+false), see :class:`Linkage`.
 """
 
 from __future__ import annotations
@@ -38,7 +41,7 @@ from ._model import KINDS, RRP, RRR, Crank, Ground, Link, Linkage, Variable
 __all__ = ["load_linkage", "linkage_from_dict"]
 
 _TOP = ("name", "description", "variables", "grounds", "crank", "dyads", "links", "designs",
-        "joint_force_correction")
+        "joint_force_correction", "joint_shortening")
 _REQUIRED = ("name", "variables", "grounds", "crank", "dyads")
 
 
@@ -200,12 +203,15 @@ def linkage_from_dict(data: dict, source: str = "linkage") -> Linkage:
     jfc = data.get("joint_force_correction", True)
     if not isinstance(jfc, bool):
         fail("joint_force_correction", jfc, "true or false")
+    shortening = data.get("joint_shortening", False)
+    if not isinstance(shortening, bool):
+        fail("joint_shortening", shortening, "true or false")
     name = data["name"]
     if not isinstance(name, str) or not name:
         fail("name", name, "a non-empty string")
     try:
         return Linkage(name=name, description=str(data.get("description", "")), variables=tuple(variables),
                        grounds=tuple(grounds), crank=crank, dyads=tuple(dyads), links=tuple(links),
-                       joint_force_correction=jfc, reference_designs=designs)
+                       joint_force_correction=jfc, joint_shortening=shortening, reference_designs=designs)
     except ValueError as exc:
         raise ValueError(f"{where}: {exc}") from None

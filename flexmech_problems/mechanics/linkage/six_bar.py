@@ -43,6 +43,7 @@ SIX_BAR = Linkage(
     dyads=FOUR_BAR_LINKAGE.dyads + (
         RRR(joint="E", first="C", second="F", first_length="l5", second_length="l6",
             first_link="link5", second_link="link6", branch="left"),),
+    joint_shortening=True,
     reference_designs={"example": EXAMPLE},
 )
 

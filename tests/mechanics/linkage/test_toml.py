@@ -17,8 +17,9 @@ LINKAGES = ROOT / "studies" / "linkages"
 
 def test_six_bar_file_is_the_six_bar():
     lk = load_linkage(LINKAGES / "six_bar.toml")
-    assert lk.variables == SIX_BAR.variables or [v.name for v in lk.variables] == list(SIX_BAR.variable_names)
+    assert [(v.name, v.kind, v.bounds) for v in lk.variables] == [(v.name, v.kind, v.bounds) for v in SIX_BAR.variables]
     assert lk.dyads == SIX_BAR.dyads and lk.crank == SIX_BAR.crank and lk.grounds == SIX_BAR.grounds
+    assert lk.joint_shortening and lk.reference_designs == SIX_BAR.reference_designs
     a, b = simulate_linkage(lk, EXAMPLE), simulate_linkage(SIX_BAR, EXAMPLE)
     for k in ("joint_E", "link6_midpoint_deflection", "coupler_axial_force"):
         np.testing.assert_array_equal(a[k], b[k])
@@ -100,7 +101,9 @@ def test_cli_simulates_a_user_toml_linkage_end_to_end(tmp_path):
     assert rc == 0, err
     assert "four-bar-slider" in stdout and "valid: yes" in stdout and "slider_link_midpoint_deflection" in stdout
     doc = json.loads((out / "results.json").read_text())
-    assert doc["design"]["l5"] == 320.0 and doc["model_options"] == {"n_elements": 4} and doc["valid"]
+    # the command line's default model is the paper's, as for the built-in mechanisms
+    assert doc["model"] == "paper" and doc["model_options"]["geometric_stiffness"] is False
+    assert doc["design"]["l5"] == 320.0 and doc["model_options"]["n_elements"] == 4 and doc["valid"]
     header = (out / "responses.csv").read_text().splitlines()[0].split(",")
     assert header[0] == "t [s]" and "S_velocity [m/s]" in header and "joint_S_x [m]" in header
     rows = (out / "responses.csv").read_text().splitlines()
@@ -118,6 +121,13 @@ def test_cli_bad_designs(argv, words):
         assert rc == 0 and words in stdout and "the slider cannot follow" in stdout
     else:
         assert rc == 2 and words in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_full_model_and_comma_separated_design():
+    rc, stdout, err = run_cli("simulate", "--mechanism", LINKAGES / "six_bar.toml", "--model", "full",
+                              "--design", "285,100,250,250,230,240,100,400")
+    assert rc == 0, err
+    assert "model: full (defaults)" in stdout and "l5 = 230 mm" in stdout and "link6_bending_frequencies" in stdout
 
 
 def test_cli_bad_file(tmp_path):
