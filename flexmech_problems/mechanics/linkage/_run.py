@@ -152,7 +152,7 @@ def simulate_linkage(
         Picard step; default False, as the specialised simulators). A coupler bending at
         ``f`` shortens at ``2 f`` and shakes what hangs from its joints: against Exudyn it brings
         the six-bar's hung dyad within 2 % where its own bending is not near twice another
-        link's frequency, and the four-bar's follower from 1.16 % to 0.75 % (docs/linkages.md).
+        link's frequency, and the four-bar's follower from 1.16 % to 0.74 % (docs/linkages.md).
     max_step : float
         Largest internal step in s (default 4e-3).
     link_properties : array_like, shape (N, n_links, 4) or (n_links, 4), optional

@@ -40,10 +40,11 @@ from ._model import RRP, Linkage
 __all__ = ["simulate_chunk"]
 
 _AVERAGE_SAMPLES = 256  # crank angles of the turn average of an elastic slider's mass
-# Picard steps of the elastic joint-force correction (one, as simulate_four_bar: on the six-bar
-# against Exudyn a second moves the deflection errors by below 2e-3 of their values and the
-# iteration has converged by the third) and of the joint-shortening load (one: a second changes
-# the same figures by below 1e-3)
+# Picard steps of the elastic joint-force correction: one, as simulate_four_bar, so that the
+# general path reproduces it (measured on the six-bar against Exudyn, without joint shortening: a
+# second step moves the deflection errors by up to 2e-3 in the Eq. 24 measure, either way, and a
+# third by below 1e-4); and of the joint-shortening load: one (a second moves the same figures by
+# at most 6e-4)
 _CORRECTION_PASSES = 1
 _SHORTENING_PASSES = 1
 
@@ -187,9 +188,8 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
         # A bent link's chord shortens by (1/2) int w'^2 dx (second order): the joints it holds
         # move, and a link hung from them feels their acceleration, e.g. the coupler's
         # shortening at twice its bending frequency shakes a dyad hung from C. Fed back as a
-        # load on the dependent links' bending modes (a Picard step on the first pass's response:
-        # a second changes the six-bar's Exudyn comparison by below 1e-3 of its figures). The
-        # chord change also enters the joints' paths below
+        # load on the dependent links' bending modes (a Picard step on the first pass's response,
+        # see _SHORTENING_PASSES). The chord change also enters the joints' paths below
         for _ in range(_SHORTENING_PASSES):
             short = {nm: -quadratic((bb.geometric[0],), q[:, j * mb : (j + 1) * mb])[0] / (2 * data[nm]["L"])
                      for j, nm in enumerate(flex)}

@@ -66,3 +66,14 @@ def test_joint_shortening_is_what_brings_the_hung_dyad_within_2_percent(case):
     for link in ("link5", "link6"):
         k = f"{link}_midpoint_deflection"
         assert nrmse(r[k], d[k]) < 0.85 * nrmse(without[k], d[k]), (did, k)
+
+
+@pytest.mark.parametrize("did, documented", [("FB1", (4.67e-3, 7.40e-3)), ("FB2", (3.56e-3, 1.45e-2))])
+def test_joint_shortening_on_the_four_bar(did, documented):
+    # docs/linkages.md: the option brings the four-bar's followers closer to Exudyn too
+    from flexmech_problems.mechanics.linkage import FOUR_BAR_LINKAGE, simulate_linkage
+
+    d = np.load(DATA / f"exudyn_{did}.npz")
+    r = simulate_linkage(FOUR_BAR_LINKAGE, d["design"], joint_shortening=True, **RUN)
+    errs = [nrmse(r[f"{k}_midpoint_deflection"], d[f"{k}_midpoint_deflection"]) for k in ("coupler", "follower")]
+    assert errs == pytest.approx(list(documented), rel=6e-3)
