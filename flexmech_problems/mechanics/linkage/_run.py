@@ -177,7 +177,6 @@ def simulate_linkage(
 
     Examples
     --------
-    >>> import flexmech_problems as fm
     >>> from flexmech_problems.mechanics.linkage import SIX_BAR, simulate_linkage
     >>> r = simulate_linkage(SIX_BAR, [285, 100, 250, 250, 220, 240, 100, 400])
     >>> r["joint_E"].shape

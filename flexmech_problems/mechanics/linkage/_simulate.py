@@ -43,7 +43,7 @@ _AVERAGE_SAMPLES = 256  # crank angles of the turn average of an elastic slider'
 # Picard steps of the elastic joint-force correction: one, as simulate_four_bar, so that the
 # general path reproduces it (measured on the six-bar against Exudyn, without joint shortening: a
 # second step moves the deflection errors by up to 2e-3 in the Eq. 24 measure, either way, and a
-# third by below 1e-4); and of the joint-shortening load: one (a second moves the same figures by
+# third by at most 1e-4); and of the joint-shortening load: one (a second moves the same figures by
 # at most 6e-4)
 _CORRECTION_PASSES = 1
 _SHORTENING_PASSES = 1
