@@ -135,3 +135,35 @@ def test_cli_bad_file(tmp_path):
     p.write_text('name = "x"\n')
     rc, _, err = run_cli("simulate", "--mechanism", p)
     assert rc == 2 and "the key 'variables' is missing" in err
+
+
+@pytest.mark.parametrize("slider", ["kinematic", "elastic"])
+def test_user_linkage_rigid_limit_against_closed_form(slider):
+    # E x 1e6 (the follower is rigid already): the slider rides on the circle intersection of
+    # the four-bar and a link of length l5 from C to the guide y = 350 mm, written here apart
+    from flexmech_problems.mechanics import ImplausibleInputWarning
+
+    lk = load_linkage(LINKAGES / "four_bar_slider.toml")
+    x = np.array([285, 100, 250, 250, 300.0])
+    with pytest.warns(ImplausibleInputWarning):
+        r = simulate_linkage(lk, x, E=71e15, slider=slider)
+    assert r.valid, r.reason
+
+    def slider_x(t):
+        l1, l2, l3, l4, l5 = x * 1e-3
+        th = 26.18 * t
+        b = l2 * np.stack([np.cos(th), np.sin(th)], -1)
+        d = np.array([l1, 0.0]) - b
+        dist = np.linalg.norm(d, axis=-1)[:, None]
+        u = d / dist
+        xa = (dist**2 + l3**2 - l4**2) / (2 * dist)
+        c = b + xa * u + np.sqrt(l3**2 - xa**2) * np.stack([-u[:, 1], u[:, 0]], -1)
+        return c[:, 0] + np.sqrt(l5**2 - (0.35 - c[:, 1]) ** 2)
+
+    t, h = r["t"], 1e-5
+    pos = slider_x(t)
+    vel = (slider_x(t + h) - slider_x(t - h)) / (2 * h)
+    acc = (slider_x(t + h) - 2 * pos + slider_x(t - h)) / h**2
+    assert np.abs(r["S_position"] - pos).max() < 1e-6 * np.ptp(pos)
+    assert np.abs(r["S_velocity"] - vel).max() < 1e-6 * np.ptp(vel)
+    assert np.abs(r["S_acceleration"] - acc).max() < 1e-4 * np.ptp(acc)  # the difference quotient's error
