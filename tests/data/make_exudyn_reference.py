@@ -14,7 +14,10 @@ Rerun (last run: 8.4 min wall with the default 2 workers; ~16.8 min of CPU in to
 
 Options: ``--jobs N`` (parallel worker processes, default 2), ``--no-checks`` (only the
 reference runs, skip the convergence / rigid-limit / eigenvalue checks),
-``--out DIR`` (output folder, default: the folder of this script).
+``--out DIR`` (output folder, default: the folder of this script), ``--six-bar`` (only the
+six-bar references: ``exudyn_SB*.npz`` on the 121-point grid and
+``exudyn_six_bar_convergence.json``, the other files untouched; ``--n-el N`` changes its element
+count; last run 8.7 min wall in one process).
 
 Model
 -----
