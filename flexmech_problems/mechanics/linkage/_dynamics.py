@@ -14,7 +14,7 @@ import numpy as np
 
 from ._model import RRR, Linkage
 
-__all__ = ["pin_forces", "joint_displacements"]
+__all__ = ["pin_forces", "joint_displacements", "joint_accelerations"]
 
 
 def pin_forces(linkage: Linkage, kin: dict, moments: dict, resultants: dict, slider_forces: dict):
@@ -104,3 +104,49 @@ def joint_displacements(linkage: Linkage, kin: dict, node, elongation: dict, sli
             s = slider_shift.get(d.joint, 0.0)
             disp[d.joint] = (s * ux, s * uy)
     return disp
+
+
+def joint_accelerations(linkage: Linkage, kin: dict, node, elongation: dict):
+    """Acceleration (m/s^2) of every joint from the links' chord-length changes and their rates.
+
+    ``elongation`` maps a link to ``(r, r', r'')`` (m, m/s, m/s^2). Differentiating
+    ``e_a . (d_J - d_A) = r_a`` twice with ``e_a' = w_a n_a``, ``e_a'' = alpha_a n_a - w_a^2 e_a``
+    gives, per RRR joint, the same 2x2 system for the displacement, its velocity and its
+    acceleration (exact: no difference quotient of a fast signal). Sliders (guides fixed) and the
+    joints that no link length places (ground, crank pin) do not move.
+    """
+    zero = (0.0, 0.0)
+    state = {name: (zero, zero, zero) for name in linkage.joints[: len(linkage.grounds) + 1]}
+    for d in linkage.dyads:
+        if not isinstance(d, RRR):
+            state[d.joint] = (zero, zero, zero)
+            continue
+        rows = []
+        for link, start in ((d.first_link, d.first), (d.second_link, d.second)):
+            kl = kin["links"][link]
+            c, s, w, al = kl["c"][node], kl["s"][node], kl["w"][node], kl["al"][node]
+            (px, py), (vx, vy), (ax, ay) = state[start]
+            r, rd, rdd = elongation.get(link, (0.0, 0.0, 0.0))
+            rows.append((c, s, w, al, (px, py), (vx, vy), (ax, ay), r, rd, rdd))
+
+        def solve2(ra, rb, ca, sa, cb, sb):
+            det = ca * sb - sa * cb
+            return (ra * sb - sa * rb) / det, (ca * rb - cb * ra) / det
+
+        (ca, sa, *_), (cb, sb, *_) = rows
+        rhs = [row[7] + (row[0] * row[4][0] + row[1] * row[4][1]) for row in rows]
+        p = solve2(*rhs, ca, sa, cb, sb)
+        rhs = []
+        for c, s, w, al, dp, dv, _, _, rd, _ in rows:
+            rel = (p[0] - dp[0], p[1] - dp[1])
+            rhs.append(rd + (c * dv[0] + s * dv[1]) - w * (-s * rel[0] + c * rel[1]))
+        v = solve2(*rhs, ca, sa, cb, sb)
+        rhs = []
+        for c, s, w, al, dp, dv, da, _, _, rdd in rows:
+            rel = (p[0] - dp[0], p[1] - dp[1])
+            relv = (v[0] - dv[0], v[1] - dv[1])
+            n_rel, e_rel = -s * rel[0] + c * rel[1], c * rel[0] + s * rel[1]
+            rhs.append(rdd + (c * da[0] + s * da[1]) - (al * n_rel - w**2 * e_rel)
+                       - 2 * w * (-s * relv[0] + c * relv[1]))
+        state[d.joint] = (p, v, solve2(*rhs, ca, sa, cb, sb))
+    return {name: st[2] for name, st in state.items()}

@@ -148,11 +148,11 @@ def simulate_linkage(
     joint_shortening : bool, optional
         Default: the linkage's ``joint_shortening`` (False for the paper's two, True for the
         six-bar). Move the joints with the flexible links' second-order chord shortening
-        ``(1/2) int w'^2 dx`` and load the links hung from them with its acceleration (one
-        Picard step; default False, as the specialised simulators). A coupler bending at
-        ``f`` shortens at ``2 f`` and shakes what hangs from its joints: against Exudyn it brings
-        the six-bar's hung dyad within 2 % where its own bending is not near twice another
-        link's frequency, and the four-bar's follower from 1.16 % to 0.74 % (docs/linkages.md).
+        ``(1/2) int w'^2 dx`` and load the links hung from them with its acceleration (three
+        Picard steps to its fixed point). A coupler bending at ``f`` shortens at ``2 f`` and
+        shakes what hangs from its joints: against Exudyn it brings the six-bar's deflections
+        within 2 % (from up to 5.1 %) and the four-bar's followers from 1.16 % and 1.73 % to
+        0.26 % and 0.58 % (docs/linkages.md).
     max_step : float
         Largest internal step in s (default 4e-3).
     link_properties : array_like, shape (N, n_links, 4) or (n_links, 4), optional

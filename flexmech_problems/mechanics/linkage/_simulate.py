@@ -17,7 +17,6 @@ import numpy as np
 from .. import beam
 from .._link import (
     DIVERGENCE_SCALE,
-    rate,
     at_all_nodes,
     axial_force_coefficients,
     buckling,
@@ -33,7 +32,7 @@ from ..modal import propagate_fast
 from ..sections import rod_section
 from ..slider_crank import slider_guide_rates
 from ..stress import link_mass, link_stress
-from ._dynamics import joint_displacements, pin_forces
+from ._dynamics import joint_accelerations, joint_displacements, pin_forces
 from ._kinematics import linkage_kinematics
 from ._model import RRP, Linkage
 
@@ -43,10 +42,11 @@ _AVERAGE_SAMPLES = 256  # crank angles of the turn average of an elastic slider'
 # Picard steps of the elastic joint-force correction: one, as simulate_four_bar, so that the
 # general path reproduces it (measured on the six-bar against Exudyn, without joint shortening: a
 # second step moves the deflection errors by up to 2e-3 in the Eq. 24 measure, either way, and a
-# third by at most 1e-4); and of the joint-shortening load: one (a second moves the same figures by
-# at most 6e-4)
+# third by at most 1e-4). Of the joint-shortening load: three (the fixed point: on the six-bar and
+# the four-bar against Exudyn the third step's figures are within 4e-5 of the sixth's; one step
+# leaves up to 2.5e-3)
 _CORRECTION_PASSES = 1
-_SHORTENING_PASSES = 1
+_SHORTENING_PASSES = 3
 
 
 def _slider_dyads(linkage, slider):
@@ -188,14 +188,23 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
         # A bent link's chord shortens by (1/2) int w'^2 dx (second order): the joints it holds
         # move, and a link hung from them feels their acceleration, e.g. the coupler's
         # shortening at twice its bending frequency shakes a dyad hung from C. Fed back as a
-        # load on the dependent links' bending modes (a Picard step on the first pass's response,
+        # load on the dependent links' bending modes (Picard steps from the first pass's response,
         # see _SHORTENING_PASSES). The chord change also enters the joints' paths below
         for _ in range(_SHORTENING_PASSES):
-            short = {nm: -quadratic((bb.geometric[0],), q[:, j * mb : (j + 1) * mb])[0] / (2 * data[nm]["L"])
-                     for j, nm in enumerate(flex)}
-            moved = joint_displacements(linkage, k, slice(1, 1 + q.shape[0]), short, {})
-            acc = {jn: tuple(at_all_nodes(rate(rate(np.broadcast_to(v, q[:, 0].shape), h), h)) for v in xy)
-                   for jn, xy in moved.items()}
+            # chord change -c = -q.G.q / 2L and its rates, exact from the propagator's states
+            # (a difference quotient on the output grid would blunt the 2 f drive)
+            chord = {}
+            for j, nm in enumerate(flex):
+                sl_b = slice(j * mb, (j + 1) * mb)
+                qb, qdb, qddb = q[:, sl_b], qd[:, sl_b], qdd[:, sl_b]
+                L = data[nm]["L"]
+                c0 = _bilinear(bb.geometric[0], qb, qb) / (2 * L)
+                c1 = _bilinear(bb.geometric[0], qdb, qb) / L
+                c2 = (_bilinear(bb.geometric[0], qdb, qdb) + _bilinear(bb.geometric[0], qb, qddb)) / L
+                chord[nm] = (-c0, -c1, -c2)
+            moved = joint_accelerations(linkage, k, slice(1, 1 + q.shape[0]), chord)
+            acc = {jn: tuple(at_all_nodes(np.broadcast_to(v, q[:, 0].shape)) for v in a_xy)
+                   for jn, a_xy in moved.items()}
             extra = np.zeros_like(base_load)
             for j, nm in enumerate(flex):
                 lk = data[nm]
@@ -301,6 +310,17 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
     out["_buckles"] = unstable
     out["_diverges"] = unstable & ~statically
     return out
+
+
+def _bilinear(g, a, b):
+    """``sum_ij g[i, j] a[:, i] b[:, j]`` for modal states (n_t, m, N), in a fixed order (batch
+    independent, as ``_link.combine``)."""
+    acc = np.zeros_like(a[:, 0])
+    for i in range(a.shape[1]):
+        for j in range(b.shape[1]):
+            if g[i, j] != 0.0:
+                acc = acc + g[i, j] * (a[:, i] * b[:, j])
+    return acc
 
 
 def _turn_average_inverse_cos2(linkage, geo, d):
