@@ -129,18 +129,14 @@ def joint_accelerations(linkage: Linkage, kin: dict, node, elongation: dict):
             r, rd, rdd = elongation.get(link, (0.0, 0.0, 0.0))
             rows.append((c, s, w, al, (px, py), (vx, vy), (ax, ay), r, rd, rdd))
 
-        def solve2(ra, rb, ca, sa, cb, sb):
-            det = ca * sb - sa * cb
-            return (ra * sb - sa * rb) / det, (ca * rb - cb * ra) / det
-
         (ca, sa, *_), (cb, sb, *_) = rows
         rhs = [row[7] + (row[0] * row[4][0] + row[1] * row[4][1]) for row in rows]
-        p = solve2(*rhs, ca, sa, cb, sb)
+        p = _solve2(rhs[0], rhs[1], ca, sa, cb, sb)
         rhs = []
         for c, s, w, al, dp, dv, _, _, rd, _ in rows:
             rel = (p[0] - dp[0], p[1] - dp[1])
             rhs.append(rd + (c * dv[0] + s * dv[1]) - w * (-s * rel[0] + c * rel[1]))
-        v = solve2(*rhs, ca, sa, cb, sb)
+        v = _solve2(rhs[0], rhs[1], ca, sa, cb, sb)
         rhs = []
         for c, s, w, al, dp, dv, da, _, _, rdd in rows:
             rel = (p[0] - dp[0], p[1] - dp[1])
@@ -148,5 +144,11 @@ def joint_accelerations(linkage: Linkage, kin: dict, node, elongation: dict):
             n_rel, e_rel = -s * rel[0] + c * rel[1], c * rel[0] + s * rel[1]
             rhs.append(rdd + (c * da[0] + s * da[1]) - (al * n_rel - w**2 * e_rel)
                        - 2 * w * (-s * relv[0] + c * relv[1]))
-        state[d.joint] = (p, v, solve2(*rhs, ca, sa, cb, sb))
+        state[d.joint] = (p, v, _solve2(rhs[0], rhs[1], ca, sa, cb, sb))
     return {name: st[2] for name, st in state.items()}
+
+
+def _solve2(ra, rb, ca, sa, cb, sb):
+    """``d`` with ``e_a . d = ra``, ``e_b . d = rb`` (Cramer; the dyad's rows e_a, e_b)."""
+    det = ca * sb - sa * cb
+    return (ra * sb - sa * rb) / det, (ca * rb - cb * ra) / det
