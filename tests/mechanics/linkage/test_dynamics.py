@@ -122,3 +122,33 @@ def test_inverse_dynamics_equals_a_global_solve(case):
         tension_at_start = -(fx * kl["c"] + fy * kl["s"])
         scale = np.abs(tension_at_start).max()
         assert np.abs(r[f"{name}_axial_force"] - tension_at_start.T).max() < 1e-9 * scale, name
+
+
+def test_joint_accelerations_equal_the_second_difference_of_the_displacements():
+    # chord changes r(t) = eps sin(w t + phi) per link: the exact joint accelerations (the
+    # dyads' rows differentiated twice) against a fine central difference of the displacements
+    from flexmech_problems.mechanics.linkage._dynamics import joint_accelerations, joint_displacements
+
+    lk = SIX_BAR
+    x = np.array([[285, 100, 250, 250, 220, 240, 100, 400], [260, 80, 280, 220, 250, 200, 350, 300]], float)
+    geo = resolve(lk, x, OPTS)
+    freqs = {"coupler": 550.0, "follower": 480.0, "link5": 610.0, "link6": 700.0}  # rad/s, ~2 f
+    eps = 1e-5
+
+    def chords(t, order):
+        out = {}
+        for i, (name, w) in enumerate(freqs.items()):
+            arg = w * t + i
+            out[name] = eps * (np.sin(arg), w * np.cos(arg), -(w**2) * np.sin(arg))[order]
+        return out
+
+    t = np.linspace(0.0, 0.48, 37)[:, None] + 0 * x[:, 0]
+    h = 1e-6
+    disp = [joint_displacements(lk, linkage_kinematics(lk, geo, t + dt, OMEGA), slice(None), chords(t + dt, 0), {})
+            for dt in (-h, 0.0, h)]
+    kin = linkage_kinematics(lk, geo, t, OMEGA)
+    exact = joint_accelerations(lk, kin, slice(None), {k: tuple(chords(t, o)[k] for o in range(3)) for k in freqs})
+    for j in ("C", "E"):
+        for c in (0, 1):
+            fd = (disp[2][j][c] - 2 * disp[1][j][c] + disp[0][j][c]) / h**2
+            assert np.abs(exact[j][c] - fd).max() < 1e-4 * np.abs(fd).max(), (j, c)
