@@ -6,10 +6,11 @@ import time
 
 import numpy as np
 
-from .mechanics import simulate_four_bar, simulate_slider_crank
+from .mechanics import get_mechanism, simulate_four_bar, simulate_slider_crank
 
-TABLE_I_SLIDER_CRANK = [50.0, 350.0, 2660.0, 71e9, 1.5, 24.0]
-TABLE_I_FOUR_BAR = [285.0, 100.0, 250.0, 250.0]
+# the Table I designs, from package data through the mechanisms' specs
+TABLE_I_SLIDER_CRANK = get_mechanism("slider-crank").reference_design().tolist()
+TABLE_I_FOUR_BAR = get_mechanism("four-bar").reference_design().tolist()
 
 
 def main() -> None:

@@ -22,12 +22,11 @@ elements and any uniform grid).
 
 from __future__ import annotations
 
-import inspect
-
 import numpy as np
 
 from . import beam
 from ._link import DIVERGENCE_SCALE, _D0, too_deformed
+from ._options import ModelOptions
 from .modal import interval_weights
 from .sections import rod_section
 from .slider_crank import _prepare, simulate_slider_crank, slider_guide_rates
@@ -38,8 +37,7 @@ __all__ = ["slider_crank_errors", "FUSED_KEYS", "available"]
 FUSED_KEYS = ("rod_midpoint_deflection", "slider_velocity", "slider_acceleration")
 #: designs per pass: bounds the per-design arrays (weights, modal shapes) to a few MB
 _CHUNK = 4096
-_DEFAULTS = {k: p.default for k, p in inspect.signature(simulate_slider_crank).parameters.items()
-             if p.kind is inspect.Parameter.KEYWORD_ONLY}
+_DEFAULTS = ModelOptions.defaults()  # the simulator's keyword options, from their one source
 
 try:
     import numba as _numba

@@ -51,6 +51,8 @@ from ._link import (
     without,
 )
 from .kinematics import four_bar_assembly, four_bar_kinematics
+from ._options import ModelOptions, apply_options
+from ._reference import table_i_design
 from .modal import propagate_fast
 from .responses import default_time_grid
 from .sections import rod_section
@@ -67,7 +69,7 @@ __all__ = ["simulate_four_bar", "FOUR_BAR_VARIABLES", "FOUR_BAR_UNITS"]
 
 FOUR_BAR_VARIABLES = ("l1", "l2", "l3", "l4")
 FOUR_BAR_UNITS = ("mm", "mm", "mm", "mm")
-_TABLE_I = np.array([285.0, 100.0, 250.0, 250.0])
+_TABLE_I = np.array(table_i_design("four-bar"))  # placeholder geometry for masked rows
 _CHUNK = 128  # designs per pass: keeps the (time, modes, designs) arrays in cache
 
 
@@ -87,6 +89,7 @@ def simulate_four_bar(
     rotating_frame: bool = True,
     max_step: float | None = 4e-3,
     link_properties: npt.ArrayLike | None = None,
+    options: ModelOptions | None = None,
 ) -> Responses:
     """Simulate flexible four-bars for a whole population of designs at once.
 
@@ -124,6 +127,10 @@ def simulate_four_bar(
         Per design (optional axis) and per link (coupler, follower): ``(rho, E, h, a)`` in
         kg/m^3, Pa, mm, mm; replaces ``rho``, ``E``, ``h``, ``a`` (design problems choose each
         link's material and section).
+    options : ModelOptions, optional
+        The model options above (``omega`` ... ``max_step``) in one validated object
+        (:class:`~flexmech_problems.ModelOptions`; its slider fields do not apply here); a
+        keyword that disagrees with it raises ``TypeError``.
 
     Returns
     -------
@@ -166,6 +173,11 @@ def simulate_four_bar(
     >>> r["coupler_midpoint"].shape
     (121, 2)
     """
+    if options is not None:  # one object for every option (ModelOptions), or the keywords
+        omega, zeta, n_elements, initial_state, geometric_stiffness, rotating_frame, max_step = apply_options(
+            options, dict(omega=omega, zeta=zeta, n_elements=n_elements, initial_state=initial_state,
+                          geometric_stiffness=geometric_stiffness, rotating_frame=rotating_frame, max_step=max_step),
+            "simulate_four_bar").values()
     x, single = as_design_array(X, FOUR_BAR_VARIABLES, FOUR_BAR_UNITS)
     rho = check_in_range(rho, "rho", "kg/m^3", *NUMERIC_RANGE["kg/m^3"])
     e_mod = check_in_range(E, "E", "Pa", *NUMERIC_RANGE["Pa"])

@@ -49,6 +49,8 @@ from ._link import (
     without,
 )
 from .kinematics import slider_crank_kinematics
+from ._options import ModelOptions, apply_options
+from ._reference import table_i_design
 from .modal import propagate_fast
 from .responses import default_time_grid
 from .sections import rod_section
@@ -67,7 +69,7 @@ SLIDER_CRANK_VARIABLES = ("l2", "l3", "rho", "E", "h", "a")
 SLIDER_CRANK_UNITS = ("mm", "mm", "kg/m^3", "Pa", "mm", "mm")
 
 _CHUNK = 128  # designs per pass: keeps the (time, modes, designs) arrays in cache
-_PLACEHOLDER = np.array([50.0, 350.0, 2660.0, 71e9, 1.5, 24.0])  # Table I, for masked rows
+_PLACEHOLDER = np.array(table_i_design("slider-crank"))  # Table I, for masked rows
 
 
 def simulate_slider_crank(
@@ -83,6 +85,7 @@ def simulate_slider_crank(
     geometric_stiffness: bool = True,
     rotating_frame: bool = True,
     max_step: float | None = 4e-3,
+    options: ModelOptions | None = None,
 ) -> Responses:
     """Simulate flexible slider-cranks for a whole population of designs at once.
 
@@ -120,6 +123,9 @@ def simulate_slider_crank(
     max_step : float
         Largest internal step in s (default 4e-3, the paper's output step; a coarser output grid
         is simulated on a refined grid and sampled).
+    options : ModelOptions, optional
+        Every model option above in one validated object (:class:`~flexmech_problems.ModelOptions`),
+        instead of the keywords; a keyword that disagrees with it raises ``TypeError``.
 
     Returns
     -------
@@ -165,6 +171,12 @@ def simulate_slider_crank(
     >>> round(float(r["bending_frequencies"][0]), 1)   # first bending mode of the rod, Hz
     28.8
     """
+    if options is not None:  # one object for every option (ModelOptions), or the keywords
+        (omega, slider_mass, zeta, n_elements, slider, initial_state, geometric_stiffness, rotating_frame,
+         max_step) = apply_options(options, dict(
+            omega=omega, slider_mass=slider_mass, zeta=zeta, n_elements=n_elements, slider=slider,
+            initial_state=initial_state, geometric_stiffness=geometric_stiffness, rotating_frame=rotating_frame,
+            max_step=max_step), "simulate_slider_crank").values()
     x, single, grid, t, opts, valid, reason, xs = _prepare(
         X, t, omega=omega, slider_mass=slider_mass, zeta=zeta, n_elements=n_elements, slider=slider,
         initial_state=initial_state, geometric_stiffness=geometric_stiffness, rotating_frame=rotating_frame,

@@ -4,7 +4,7 @@ from ._base import INFEASIBLE_ERROR, SynthesisProblem
 from .examples import conflicting_slider_crank_target
 from .four_bar_design import FourBarDesign
 from .four_bar import FOUR_BAR_TARGET, FourBarMultiObjective, FourBarSynthesis
-from .registry import PAPER_MODEL, get_problem, list_design_problems, list_problems
+from .registry import PAPER_MODEL, get_problem, list_design_problems, list_problems, paper_model, register_problems
 from .slider_crank_design import DESIGN_BOUNDS, DESIGN_LIMITS, DESIGN_MODEL, SliderCrankDesign
 from .slider_crank import PAPER_WEIGHTS, SLIDER_CRANK_TARGET, SliderCrankMultiObjective, SliderCrankSynthesis
 
@@ -28,4 +28,6 @@ __all__ = [
     "get_problem",
     "list_design_problems",
     "list_problems",
+    "paper_model",
+    "register_problems",
 ]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mechanics import FOUR_BAR_UNITS, FOUR_BAR_VARIABLES, simulate_four_bar
+from ..mechanics import FOUR_BAR_UNITS, FOUR_BAR_VARIABLES, get_mechanism, simulate_four_bar
 from ..synthesis import FOUR_BAR_RESPONSES
 from ._base import SynthesisProblem
 
@@ -22,8 +22,8 @@ if TYPE_CHECKING:
 
 __all__ = ["FourBarSynthesis", "FourBarMultiObjective", "FOUR_BAR_TARGET"]
 
-#: Table I four-bar (mm)
-FOUR_BAR_TARGET = np.array([285.0, 100.0, 250.0, 250.0])
+#: Table I four-bar (mm), read from package data through the mechanism's spec
+FOUR_BAR_TARGET = get_mechanism("four-bar").reference_design("table_I")
 TERMS = tuple(FOUR_BAR_RESPONSES)
 
 

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..mechanics import MODEL_PRESETS, TARGET_SECTION, ModelOptions, get_mechanism
 from ..synthesis import Target
-from .four_bar import FOUR_BAR_TARGET, TERMS, FourBarMultiObjective, FourBarSynthesis
-from .slider_crank import SLIDER_CRANK_TARGET, SliderCrankMultiObjective, SliderCrankSynthesis
+from .four_bar import FourBarMultiObjective, FourBarSynthesis
+from .slider_crank import SliderCrankMultiObjective, SliderCrankSynthesis
 from .four_bar_design import FourBarDesign
 from .slider_crank_design import SliderCrankDesign
 
@@ -19,22 +20,42 @@ if TYPE_CHECKING:
 
     from ._base import SynthesisProblem
 
-__all__ = ["get_problem", "list_problems", "list_design_problems", "PAPER_MODEL"]
+__all__ = ["get_problem", "list_problems", "list_design_problems", "paper_model", "register_problems", "PAPER_MODEL"]
 
 #: The paper's model: two dyads per link, the slider on rigid kinematics (its velocity errors in
 #: Table AII depend on no material parameter), a linear model without geometric stiffness nor the
 #: rotating-frame term, the 121-point grid over 0.48 s. The damping is ours (the paper gives none).
-PAPER_MODEL = {"n_elements": 2, "geometric_stiffness": False, "rotating_frame": False}
-_SC_PAPER = dict(PAPER_MODEL, slider="kinematic")
+#: These are the options every mechanism shares; :func:`paper_model` adds the slider's.
+PAPER_MODEL = {k: v for k, v in MODEL_PRESETS["paper"].items() if k != "slider"}
 
-_REGISTRY: dict[str, tuple[type[SynthesisProblem], dict[str, Any], dict[str, Any]]] = {}
-for _s in ("velocity", "acceleration", "displacement", "combined"):
-    _REGISTRY[f"slider-crank-{_s}"] = (SliderCrankSynthesis, {"synthesis": _s}, _SC_PAPER)
-_REGISTRY["slider-crank-multi"] = (SliderCrankMultiObjective, {}, _SC_PAPER)
-_REGISTRY["four-bar-combined"] = (FourBarSynthesis, {"synthesis": "combined"}, PAPER_MODEL)
-for _s in TERMS:
-    _REGISTRY["four-bar-" + _s.replace("_", "-")] = (FourBarSynthesis, {"synthesis": _s}, PAPER_MODEL)
-_REGISTRY["four-bar-multi"] = (FourBarMultiObjective, {}, PAPER_MODEL)
+#: per mechanism: the single-objective and the multi-objective synthesis class; the problems'
+#: names come from the mechanism's spec ("<mechanism>-<term>", "-combined", "-multi")
+_CLASSES: dict[str, tuple[type[SynthesisProblem], type[SynthesisProblem]]] = {}
+_REGISTRY: dict[str, tuple[type[SynthesisProblem], dict[str, Any], str]] = {}
+
+
+def paper_model(mechanism: str) -> dict[str, Any]:
+    """The paper's model options (``ModelOptions.preset("paper")``) that ``mechanism`` accepts."""
+    spec = get_mechanism(mechanism)
+    return {k: v for k, v in MODEL_PRESETS["paper"].items() if k in spec.options}
+
+
+def register_problems(mechanism: str, single: type[SynthesisProblem], multi: type[SynthesisProblem]) -> None:
+    """Register the syntheses of a registered mechanism under ``"<mechanism>-<term>"`` (each of
+    its spec's terms, ``_`` written ``-``), ``"<mechanism>-combined"`` and ``"<mechanism>-multi"``.
+
+    ``single(synthesis=..., target=..., **model_options)`` and ``multi(target=...,
+    **model_options)`` are :class:`SynthesisProblem` subclasses for that mechanism.
+    """
+    spec = get_mechanism(mechanism)
+    _CLASSES[spec.name] = (single, multi)
+    for term in spec.term_names + ("combined",):
+        _REGISTRY[f"{spec.name}-{term.replace('_', '-')}"] = (single, {"synthesis": term}, spec.name)
+    _REGISTRY[f"{spec.name}-multi"] = (multi, {}, spec.name)
+
+
+register_problems("slider-crank", SliderCrankSynthesis, SliderCrankMultiObjective)
+register_problems("four-bar", FourBarSynthesis, FourBarMultiObjective)
 
 #: design problems (a catalogue material, strength limits; full model, docs/well_posed.md):
 #: name -> (class, kind); they build their own target (Table I with their model)
@@ -58,7 +79,8 @@ def list_design_problems() -> list[str]:
     return sorted(_DESIGN)
 
 
-def get_problem(name: str, *, target_section: tuple[float, float] = (1.5, 24.0), **overrides: Any) -> Problem:
+def get_problem(name: str, *, target_section: tuple[float, float] = TARGET_SECTION,
+                options: ModelOptions | None = None, **overrides: Any) -> Problem:
     """A synthesis problem configured as in the paper.
 
     Parameters
@@ -72,7 +94,11 @@ def get_problem(name: str, *, target_section: tuple[float, float] = (1.5, 24.0),
     target_section : (float, float)
         Slider-crank target rod section ``(h, a)`` in mm. Table I gives only the area
         (0.36e-4 m^2); the paper's Table AIV optima match 1.5 x 24 and not 1.2 x 30
-        (``docs/differences.md``). The four-bar uses h = 1.5 mm, a = 24 mm for every link.
+        (``docs/differences.md``). The four-bar uses h = 1.5 mm, a = 24 mm for every link. It
+        sets the ``h`` and ``a`` of any mechanism whose design vector has them.
+    options : ModelOptions, optional
+        The model in one object, replacing the paper's (its fields the mechanism accepts);
+        ``overrides`` still apply on top.
     **overrides
         Model options or problem arguments replacing the paper's (e.g.
         ``geometric_stiffness=True``, ``normalization="target"``, ``bounds={...}``).
@@ -90,16 +116,17 @@ def get_problem(name: str, *, target_section: tuple[float, float] = (1.5, 24.0),
         return cls(kind, **overrides)
     if name not in _REGISTRY:
         raise ValueError(f"unknown problem {name!r}; choose one of {', '.join(list_problems() + list_design_problems())}")
-    cls, args, model = _REGISTRY[name]
+    cls, args, mechanism = _REGISTRY[name]
+    spec = get_mechanism(mechanism)
+    model = paper_model(mechanism) if options is None else spec.keywords(options)
     kwargs: dict[str, Any] = dict(model, **args)
     kwargs.update(overrides)
     if "target" not in overrides:
         problem_keys = {"synthesis", "weights", "bounds", "normalization", "t", "objectives", "target"}
         model_options = {k: v for k, v in kwargs.items() if k not in problem_keys}
-        if name.startswith("slider-crank"):
-            design = SLIDER_CRANK_TARGET.copy()
-            design[4:6] = np.asarray(target_section, dtype=float)
-            kwargs["target"] = Target.from_design("slider-crank", design, kwargs.get("t"), **model_options)
-        else:
-            kwargs["target"] = Target.from_design("four-bar", FOUR_BAR_TARGET, kwargs.get("t"), **model_options)
+        design = spec.reference_design("table_I")
+        names = spec.variable_names
+        if "h" in names and "a" in names:
+            design[[names.index("h"), names.index("a")]] = np.asarray(target_section, dtype=float)
+        kwargs["target"] = Target.from_design(mechanism, design, kwargs.get("t"), **model_options)
     return cls(**kwargs)

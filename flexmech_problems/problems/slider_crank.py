@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mechanics import SLIDER_CRANK_UNITS, SLIDER_CRANK_VARIABLES, simulate_slider_crank
+from ..mechanics import SLIDER_CRANK_UNITS, SLIDER_CRANK_VARIABLES, get_mechanism, simulate_slider_crank
 from ..mechanics import _fused_slider_crank as _fsc
 from ._base import SynthesisProblem
 
@@ -22,11 +22,12 @@ if TYPE_CHECKING:
 
 __all__ = ["SliderCrankSynthesis", "SliderCrankMultiObjective", "PAPER_WEIGHTS", "SLIDER_CRANK_TARGET"]
 
-#: Eq. (29): alpha (displacement), beta (velocity), gamma (acceleration)
-PAPER_WEIGHTS = {"displacement": 0.4, "velocity": 0.3, "acceleration": 0.3}
+#: Eq. (29): alpha (displacement), beta (velocity), gamma (acceleration), from the mechanism's spec
+PAPER_WEIGHTS = dict(get_mechanism("slider-crank").weights)
 #: Table I design with the rod section 1.5 mm x 24 mm (Table I gives only the area, 0.36e-4 m^2;
-#: the optima of Table AIV match this split and not 1.2 mm x 30 mm, see docs/differences.md)
-SLIDER_CRANK_TARGET = np.array([50.0, 350.0, 2660.0, 71e9, 1.5, 24.0])
+#: the optima of Table AIV match this split and not 1.2 mm x 30 mm, see docs/differences.md),
+#: read from package data through the mechanism's spec
+SLIDER_CRANK_TARGET = get_mechanism("slider-crank").reference_design("table_I")
 SYNTHESES = ("velocity", "acceleration", "displacement", "combined")
 
 

@@ -1,8 +1,11 @@
-"""Which responses each synthesis compares: names, engine keys, units and labels."""
+"""Which responses each synthesis compares: names, engine keys, units and labels (read from each
+mechanism's :class:`~flexmech_problems.MechanismSpec`)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+from ..mechanics import MECHANISMS, get_mechanism, list_mechanisms
 
 __all__ = ["ResponseSpec", "SLIDER_CRANK_RESPONSES", "FOUR_BAR_RESPONSES", "responses_of", "MECHANISMS"]
 
@@ -22,31 +25,22 @@ class ResponseSpec:
     path: bool = False
 
 
-SLIDER_CRANK_RESPONSES = {
-    "displacement": ResponseSpec("displacement", "rod_midpoint_deflection", "m",
-                                 "rod midpoint deflection (Eq. 28)"),
-    "velocity": ResponseSpec("velocity", "slider_velocity", "m/s", "slider velocity (Eq. 27)"),
-    "acceleration": ResponseSpec("acceleration", "slider_acceleration", "m/s^2",
-                                 "slider acceleration (Eq. 26)"),
-}
-
-FOUR_BAR_RESPONSES = {
-    "crank_path": ResponseSpec("crank_path", "crank_midpoint", "m", "crank midpoint path", True),
-    "coupler_path": ResponseSpec("coupler_path", "coupler_midpoint", "m", "coupler midpoint path", True),
-    "follower_path": ResponseSpec("follower_path", "follower_midpoint", "m", "follower midpoint path", True),
-    "coupler_deflection": ResponseSpec("coupler_deflection", "coupler_midpoint_deflection", "m",
-                                       "coupler midpoint deflection"),
-    "follower_deflection": ResponseSpec("follower_deflection", "follower_midpoint_deflection", "m",
-                                        "follower midpoint deflection"),
-}
-
-MECHANISMS = ("slider-crank", "four-bar")
+def _catalog(spec) -> dict[str, ResponseSpec]:
+    return {t.name: ResponseSpec(t.name, t.key, spec.response(t.key).unit, t.label, spec.response(t.key).shape == "path")
+            for t in spec.terms}
 
 
 def responses_of(mechanism: str) -> dict[str, ResponseSpec]:
-    """The response catalogue of ``"slider-crank"`` or ``"four-bar"``."""
-    if mechanism == "slider-crank":
-        return SLIDER_CRANK_RESPONSES
-    if mechanism == "four-bar":
-        return FOUR_BAR_RESPONSES
-    raise ValueError(f"mechanism must be one of {MECHANISMS}; got {mechanism!r}")
+    """The response catalogue of a registered mechanism (``"slider-crank"``, ``"four-bar"``, ...),
+    built from its :class:`~flexmech_problems.MechanismSpec` terms, in the combined synthesis's order."""
+    try:
+        spec = get_mechanism(mechanism)
+    except ValueError:
+        raise ValueError(f"mechanism must be one of {list_mechanisms()}; got {mechanism!r}") from None
+    if spec.name != mechanism:  # aliases are for the command line; the layers use registry names
+        raise ValueError(f"mechanism must be one of {list_mechanisms()}; got {mechanism!r}")
+    return _catalog(spec)
+
+
+SLIDER_CRANK_RESPONSES = responses_of("slider-crank")
+FOUR_BAR_RESPONSES = responses_of("four-bar")

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..mechanics import simulate_four_bar, simulate_slider_crank
-from .catalog import MECHANISMS, responses_of
+from ..mechanics import ModelOptions, get_mechanism, list_mechanisms
+from .catalog import responses_of
 
 from typing import TYPE_CHECKING
 
@@ -41,10 +41,10 @@ def _engine_keys(mechanism):
 
 
 def _infer_mechanism(keys):
-    for mech in MECHANISMS:
+    for mech in list_mechanisms():
         if set(keys) <= set(_engine_keys(mech)):
             return mech
-    allowed = {m: sorted(_engine_keys(m)) for m in MECHANISMS}
+    allowed = {m: sorted(_engine_keys(m)) for m in list_mechanisms()}
     raise ValueError(f"responses {sorted(keys)} do not belong to one mechanism; allowed: {allowed}")
 
 
@@ -71,8 +71,8 @@ class Target:
     def __init__(self, mechanism: str, t: npt.ArrayLike, responses: Mapping[str, npt.ArrayLike],
                  design: npt.ArrayLike | None = None, model_options: Mapping[str, Any] | None = None,
                  source: str = "") -> None:
-        if mechanism not in MECHANISMS:
-            raise ValueError(f"mechanism must be one of {MECHANISMS}; got {mechanism!r}")
+        if mechanism not in list_mechanisms():
+            raise ValueError(f"mechanism must be one of {list_mechanisms()}; got {mechanism!r}")
         self.mechanism = mechanism
         self.t = _real("t", t)
         self.responses = {k: _real(k, v) for k, v in responses.items()}
@@ -83,9 +83,13 @@ class Target:
 
     # -- constructors -------------------------------------------------------------------------
     @classmethod
-    def from_design(cls, mechanism: str, design: npt.ArrayLike, t: npt.ArrayLike | None = None,
-                    **model_options: Any) -> Target:
+    def from_design(cls, mechanism: str, design: npt.ArrayLike, t: npt.ArrayLike | None = None, *,
+                    options: ModelOptions | None = None, **model_options: Any) -> Target:
         """Responses of a reference design (paper units), simulated with ``model_options``.
+
+        ``options`` (a :class:`~flexmech_problems.ModelOptions`) gives the model options in one
+        object instead of keywords (its fields the mechanism accepts); the target's
+        ``model_options`` then hold them as a dict. ``t`` is in s.
 
         Examples
         --------
@@ -93,11 +97,15 @@ class Target:
         >>> sorted(tg.available)
         ['acceleration', 'displacement', 'velocity']
         """
-        sims: dict[str, Callable[..., Responses]] = {"slider-crank": simulate_slider_crank,
-                                                     "four-bar": simulate_four_bar}
-        sim = sims.get(mechanism)
-        if sim is None:
-            raise ValueError(f"mechanism must be one of {MECHANISMS}; got {mechanism!r}")
+        if mechanism not in list_mechanisms():
+            raise ValueError(f"mechanism must be one of {list_mechanisms()}; got {mechanism!r}")
+        spec = get_mechanism(mechanism)
+        if options is not None:
+            if model_options:
+                raise TypeError(f"give the model options either as options=ModelOptions(...) or as keywords, not "
+                                f"both; got options= and {', '.join(sorted(model_options))}")
+            model_options = spec.keywords(options)
+        sim = spec.simulator
         design = _real("design", design)
         if design.ndim != 1:
             raise ValueError(f"design must be one design vector; got shape {design.shape}")
