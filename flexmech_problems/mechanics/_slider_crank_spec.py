@@ -76,7 +76,7 @@ SLIDER_CRANK = MechanismSpec(
         ResponseInfo("rod_frequency_ratio", "-", "per-design"),
     ),
     simulator=simulate_slider_crank,
-    options=("omega", "zeta", "n_elements", "slider", "slider_mass", "initial_state", "geometric_stiffness",
+    options=("omega", "slider_mass", "zeta", "n_elements", "slider", "initial_state", "geometric_stiffness",
              "rotating_frame", "max_step"),
     terms=(
         SynthesisTerm("displacement", "rod_midpoint_deflection", "rod midpoint deflection (Eq. 28)"),

@@ -12,6 +12,7 @@ import re
 
 import numpy as np
 
+from ..mechanics import get_mechanism, list_mechanisms
 from ..synthesis import ResponseSpec
 from ._style import TARGET_STYLE, algorithm_color, display_scale, new_figure
 
@@ -279,21 +280,11 @@ def pareto_figures(F: npt.ArrayLike, names: Sequence[str],
     return {"pareto_2d": fig2, "pareto_3d": fig3}
 
 
-#: what :func:`simulation_figure` draws per mechanism: panels of (keys, SI unit, axis label)
-_SIMULATION_PANELS = {
-    "slider-crank": (
-        (("slider_velocity",), "m/s", "slider velocity"),
-        (("slider_acceleration",), "m/s^2", "slider acceleration"),
-        (("rod_midpoint_deflection",), "m", "rod midpoint deflection"),
-        (("rod_axial_force",), "N", "rod axial force (tension)"),
-    ),
-    "four-bar": (
-        (("crank_midpoint", "coupler_midpoint", "follower_midpoint", "joint_C"), "m", "paths"),
-        (("coupler_midpoint_deflection",), "m", "coupler midpoint deflection"),
-        (("follower_midpoint_deflection",), "m", "follower midpoint deflection"),
-        (("coupler_axial_force", "follower_axial_force"), "N", "axial force (tension)"),
-    ),
-}
+def _simulation_panels(mechanism):
+    """The panels of :func:`simulation_figure`, from the mechanism's spec: (keys, SI unit, label)."""
+    if mechanism not in list_mechanisms():
+        raise ValueError(f"mechanism must be one of {list_mechanisms()}; got {mechanism!r}")
+    return tuple((p.keys, p.unit, p.label) for p in get_mechanism(mechanism).plot_panels)
 
 
 def simulation_figure(mechanism: str, t: npt.ArrayLike, responses: Mapping[str, npt.ArrayLike], *,
@@ -304,7 +295,9 @@ def simulation_figure(mechanism: str, t: npt.ArrayLike, responses: Mapping[str, 
 
     Parameters
     ----------
-    mechanism : {"slider-crank", "four-bar"}
+    mechanism : str
+        A registered mechanism (``"slider-crank"``, ``"four-bar"``, ...); its spec's
+        ``plot_panels`` say what is drawn.
     t : array_like
         Times in s.
     responses : dict
@@ -324,14 +317,13 @@ def simulation_figure(mechanism: str, t: npt.ArrayLike, responses: Mapping[str, 
     matplotlib.figure.Figure
         Size ``FIGURE_SIZES["simulation"]``.
     """
-    if mechanism not in _SIMULATION_PANELS:
-        raise ValueError(f"mechanism must be one of {tuple(_SIMULATION_PANELS)}; got {mechanism!r}")
+    panels = _simulation_panels(mechanism)
     t = np.asarray(t, dtype=float)
     reference = reference or {}
     rigid_line = None
     fig = new_figure("simulation")
     colors = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728")
-    for k, (keys, si, name) in enumerate(_SIMULATION_PANELS[mechanism]):
+    for k, (keys, si, name) in enumerate(panels):
         ax = fig.add_subplot(2, 2, k + 1)
         unit, scale = display_scale(si)
         n_curves = 0

@@ -7,7 +7,6 @@ raises :class:`InputError` with one line saying what is wrong and how to fix it.
 
 from __future__ import annotations
 
-import inspect
 import math
 import numbers
 import re
@@ -17,16 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..data import paper_tables
-from ..mechanics import (
-    FOUR_BAR_UNITS,
-    FOUR_BAR_VARIABLES,
-    SLIDER_CRANK_UNITS,
-    SLIDER_CRANK_VARIABLES,
-    simulate_four_bar,
-    simulate_slider_crank,
-)
-from ..problems import FOUR_BAR_TARGET, PAPER_WEIGHTS, SLIDER_CRANK_TARGET
+from ..mechanics import MECHANISMS, ModelOptions, canonical_mechanism, get_mechanism, list_mechanisms
+from ..problems import paper_model
 from ..synthesis import NORMALIZATIONS, responses_of
 
 from typing import TYPE_CHECKING
@@ -65,7 +56,6 @@ class InputError(ValueError):
     """Bad input. The message is one line: what is wrong and how to fix it."""
 
 
-MECHANISMS = ("slider-crank", "four-bar")
 COMMANDS = ("simulate", "synthesize", "pareto")
 #: the paper's seven techniques, in its order
 ALGORITHMS_SINGLE = ("GA", "SA", "DE", "PSO", "ICA", "ABC", "AC")
@@ -105,60 +95,55 @@ _INTERNAL_KEYS = ("command", "config_file")
 def mechanism_info(mechanism: str) -> dict:
     """Names, units, Table II/III bounds, the Table I design and the simulator of a mechanism.
 
+    A dict view of its :class:`~flexmech_problems.MechanismSpec` (``spec``), for the workflow.
+
     Parameters
     ----------
-    mechanism : {"slider-crank", "four-bar"}
+    mechanism : str
+        A registered mechanism (:func:`~flexmech_problems.list_mechanisms`) or an alias.
 
     Returns
     -------
     dict
         ``variables``, ``units`` (tuples), ``bounds`` (``{name: (low, high)}``), ``table_I``
         (ndarray, paper units), ``simulate`` (the simulator), ``syntheses`` (accepted
-        ``synthesis`` names), ``responses`` (the response catalogue).
+        ``synthesis`` names), ``responses`` (the response catalogue), ``spec``.
     """
     mechanism = _mechanism(mechanism)
-    tables = paper_tables()
-    if mechanism == "slider-crank":
-        variables, units, simulate = SLIDER_CRANK_VARIABLES, SLIDER_CRANK_UNITS, simulate_slider_crank
-        bounds, design = tables["table_II_bounds_slider_crank"], SLIDER_CRANK_TARGET
-    else:
-        variables, units, simulate = FOUR_BAR_VARIABLES, FOUR_BAR_UNITS, simulate_four_bar
-        bounds, design = tables["table_III_bounds_four_bar"], FOUR_BAR_TARGET
+    spec = get_mechanism(mechanism)
     catalog = responses_of(mechanism)
     return {
         "mechanism": mechanism,
-        "variables": tuple(variables),
-        "units": tuple(units),
-        "bounds": {n: (float(bounds[n][0]), float(bounds[n][1])) for n in variables},
-        "table_I": np.array(design, dtype=float),
-        "simulate": simulate,
+        "variables": spec.variable_names,
+        "units": spec.units,
+        "bounds": spec.bounds,
+        "table_I": spec.reference_design("table_I"),
+        "simulate": spec.simulator,
         "syntheses": tuple(catalog) + ("combined",),
         "responses": catalog,
+        "spec": spec,
     }
 
 
 def _mechanism(value) -> str:
+    names = list_mechanisms()
     if not isinstance(value, str) or not value.strip():
-        raise InputError("no mechanism given: name one of slider-crank, four-bar (e.g. 'flexmech synthesize "
-                         "slider-crank ...' or mechanism = \"slider-crank\" in the config file)")
-    key = value.strip().lower().replace("_", "-").replace(" ", "-")
-    key = {"slidercrank": "slider-crank", "fourbar": "four-bar", "4-bar": "four-bar", "4bar": "four-bar"}.get(key, key)
-    if key not in MECHANISMS:
-        raise InputError(f"unknown mechanism {value!r}: choose slider-crank or four-bar")
-    return key
+        raise InputError(f"no mechanism given: name one of {', '.join(names)} (e.g. 'flexmech synthesize "
+                         f"{names[0]} ...' or mechanism = \"{names[0]}\" in the config file)")
+    try:
+        return canonical_mechanism(value)
+    except ValueError:
+        raise InputError(f"unknown mechanism {value!r}: choose {' or '.join(names)}") from None
 
 
-@lru_cache(maxsize=4)
+@lru_cache(maxsize=8)
 def _model_defaults(mechanism: str) -> tuple:
-    """(simulator keyword defaults, paper preset) of a mechanism."""
-    info = mechanism_info(mechanism)
-    sig = inspect.signature(info["simulate"])
-    defaults = {n: p.default for n, p in sig.parameters.items() if p.kind is p.KEYWORD_ONLY}
+    """(simulator keyword defaults, paper preset) of a mechanism, from its spec and ModelOptions."""
+    spec = get_mechanism(mechanism)
+    options = ModelOptions.defaults()
+    defaults = {**dict(spec.parameters), **{n: options[n] for n in spec.options}}
     # the paper's model, exactly as the problem registry configures it
-    from ..problems import get_problem
-
-    paper = dict(get_problem(f"{mechanism}-combined").model_options)
-    return defaults, paper
+    return defaults, paper_model(mechanism)
 
 
 def model_options_for(mechanism: str, model: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
@@ -178,7 +163,7 @@ def model_options_for(mechanism: str, model: str, overrides: Mapping[str, Any] |
         opts.update(paper)
     for key, value in (overrides or {}).items():
         if key not in defaults:
-            hint = " (the four-bar has no slider)" if key == "slider" else ""
+            hint = f" (the {get_mechanism(mechanism).title} has no slider)" if key == "slider" else ""
             raise InputError(f"unknown model option {key!r} for the {mechanism}{hint}; allowed: {', '.join(defaults)}")
         if key in ("geometric_stiffness", "rotating_frame") and not isinstance(value, bool):
             raise InputError(f"model option {key} must be true or false; got {value!r}")
@@ -222,7 +207,8 @@ def parse_design(value: str | Sequence[float] | Mapping[str, float] | None, mech
     value : str, sequence or dict
         ``"50,350,2660,71e9,1.5,24"``, ``[50, 350, ...]``, ``"l2=60,l3=400"`` or
         ``{"l2": 60}``. Named values not given keep the Table I design's.
-    mechanism : {"slider-crank", "four-bar"}
+    mechanism : str
+        A registered mechanism (``"slider-crank"``, ``"four-bar"``, ...).
     what : str
         Name of the input in error messages.
 
@@ -307,7 +293,8 @@ def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray,
 
     Parameters
     ----------
-    mechanism : {"slider-crank", "four-bar"}
+    mechanism : str
+        A registered mechanism (``"slider-crank"``, ``"four-bar"``, ...).
     bounds : dict, optional
         ``{name: (low, high)}`` in paper units (mm, kg/m^3, Pa, mm) replacing Table II/III.
 
@@ -350,60 +337,11 @@ def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray,
         box[name] = (low, high)
     lo = np.array([box[n][0] for n in names])
     hi = np.array([box[n][1] for n in names])
-    if info["mechanism"] == "slider-crank":
-        l2, l3 = box["l2"], box["l3"]
-        if l2[0] >= l3[1]:
-            raise InputError(
-                f"bounds l2={l2[0]:g}:{l2[1]:g} mm and l3={l3[0]:g}:{l3[1]:g} mm: the crank is never shorter than "
-                f"the rod (Eq. 25 needs l2 < l3), so no design in the box can turn fully; make l2's low bound "
-                f"smaller than l3's high bound (e.g. l2={l2[0]:g}:{l2[1]:g} with "
-                f"l3={l3[0]:g}:{max(l3[1], 1.5 * l2[0]):g})")
-    else:
-        _check_four_bar_box(box)
+    try:
+        info["spec"].check_box(box)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
     return lo, hi
-
-
-#: Eq. (31) as margins that must be > 0: (text, coefficients on l1..l4)
-_EQ31 = (
-    ("l2 + l4 < l1 + l3", (1.0, -1.0, 1.0, -1.0)),
-    ("l2 + l3 < l1 + l4", (1.0, -1.0, -1.0, 1.0)),
-    ("l1 + l2 < l3 + l4", (-1.0, -1.0, 1.0, 1.0)),
-)
-
-
-def _check_four_bar_box(box):
-    names = ("l1", "l2", "l3", "l4")
-    lo = np.array([box[n][0] for n in names])
-    hi = np.array([box[n][1] for n in names])
-    tol = 1e-9 * float(hi.sum())
-    for text, coef in _EQ31:
-        c = np.array(coef)
-        corner = np.where(c > 0, hi, lo)  # the box's best corner for this inequality
-        margin = float(c @ corner)
-        if margin <= tol:
-            up = [n for n, k in zip(names, c) if k > 0]
-            down = [n for n, k in zip(names, c) if k < 0]
-            where = ", ".join(f"{n}={v:g}" for n, v in zip(names, corner))
-            raise InputError(
-                f"bounds: no four-bar in the box can turn its crank fully: Eq. (31) needs {text}, which fails even "
-                f"at the box's best corner ({where} mm) by {abs(margin):g} mm; raise the high bound of "
-                f"{' or '.join(up)} or lower the low bound of {' or '.join(down)}")
-    # all three together: maximise the smallest margin over the box (a linear programme)
-    from scipy.optimize import linprog
-
-    A = np.array([list(-np.array(c)) + [1.0] for _, c in _EQ31])  # s - c.l <= 0
-    res = linprog(c=[0, 0, 0, 0, -1.0], A_ub=A, b_ub=np.zeros(3),
-                  bounds=[(a, b) for a, b in zip(lo, hi)] + [(None, None)], method="highs")
-    if res.status == 0 and -res.fun <= tol:
-        x = res.x[:4]
-        margins = [float(np.array(c) @ x) for _, c in _EQ31]
-        worst = int(np.argmin(margins))
-        where = ", ".join(f"{n}={v:.4g}" for n, v in zip(names, x))
-        raise InputError(
-            f"bounds: no four-bar in the box meets the three conditions of Eq. (31) together (each holds somewhere, "
-            f"never all at once): the best compromise ({where} mm) still misses {_EQ31[worst][0]} by "
-            f"{abs(margins[worst]):.4g} mm; the crank l2 must stay shorter than the other links, so lower l2's bounds "
-            f"or raise those of l1, l3 and l4")
 
 
 # -- lists of names -------------------------------------------------------------------------
@@ -698,7 +636,7 @@ def make_config(command: str, settings: Mapping[str, Any] | None = None, *,
             if merged.get("weights") is not None:
                 cfg["weights"] = _weights(merged["weights"], names)
             else:
-                base = PAPER_WEIGHTS if mech == "slider-crank" else {n: 1.0 for n in names}
+                base = info["spec"].weights  # the combined synthesis's (Eq. 29 or Eq. 30)
                 cfg["weights"] = {n: float(base[n]) for n in names}
             cfg["weighted_de"] = _bool(merged.get("weighted_de", False), "--weighted-de")
         cfg["pop"] = _int(merged.get("pop", DEFAULT_BUDGET[0]), "--pop", 4)
@@ -729,10 +667,9 @@ def make_config(command: str, settings: Mapping[str, Any] | None = None, *,
 
 
 def _weight_names(mechanism, names):
-    # the slider-crank's Eq. (29) order is displacement, velocity, acceleration
-    if mechanism == "slider-crank":
-        return tuple(n for n in PAPER_WEIGHTS if n in names)
-    return tuple(names)
+    # in the order of the mechanism's combined synthesis (the slider-crank's Eq. 29: displacement,
+    # velocity, acceleration)
+    return tuple(n for n in get_mechanism(mechanism).weights if n in names)
 
 
 def _target(value, mechanism):

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..mechanics import ModelOptions, get_mechanism
 from ..plotting import error_evolution_figure, pareto_figures, response_figure, save_figure, simulation_figure
 from ..synthesis import responses_of
 from ._config import InputError
@@ -266,25 +267,13 @@ def rigid_responses(mechanism, design, t) -> dict:
         ``coupler_midpoint``, ``follower_midpoint`` and ``joint_C`` paths ((n_t, 2), m).
         Empty when the design does not assemble.
     """
-    import inspect
-
-    from ..mechanics import four_bar_kinematics, slider_crank_kinematics, simulate_four_bar, simulate_slider_crank
-
+    spec = get_mechanism(mechanism)
+    if spec.rigid is None:  # a mechanism without closed-form rigid kinematics draws no reference
+        return {}
     t = np.asarray(t, dtype=float)
-    mm = {n: float(d["value"]) * 1e-3 for n, d in design.items() if d.get("unit") == "mm"}
+    x = np.array([float(design[n]["value"]) for n in spec.variable_names])
     with np.errstate(all="ignore"):
-        if mechanism == "slider-crank":
-            omega = inspect.signature(simulate_slider_crank).parameters["omega"].default
-            k = slider_crank_kinematics(mm["l2"], mm["l3"], omega, t)
-            out = {"slider_velocity": k["v"], "slider_acceleration": k["a"]}
-        else:
-            omega = inspect.signature(simulate_four_bar).parameters["omega"].default
-            l1, l2, l3, l4 = (mm[n] for n in ("l1", "l2", "l3", "l4"))
-            k = four_bar_kinematics(l1, l2, l3, l4, omega, t)
-            B, C = np.column_stack(k["B"]), np.column_stack(k["C"])
-            D = np.array([l1, 0.0])
-            out = {"crank_midpoint": B / 2, "coupler_midpoint": (B + C) / 2, "follower_midpoint": (D + C) / 2,
-                   "joint_C": C}
+        out = spec.rigid(x, t, ModelOptions().omega)
     return {key: np.asarray(v, dtype=float) for key, v in out.items() if np.all(np.isfinite(v))}
 
 

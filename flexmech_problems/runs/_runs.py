@@ -25,7 +25,6 @@ from pymoo.core.callback import Callback
 from pymoo.optimize import minimize
 
 from ..algorithms import get_algorithm
-from ..mechanics import four_bar_assembly
 from ..plotting import algorithm_color
 from ..problems import get_problem
 from ..problems._identifiability import undetermined_summary
@@ -694,14 +693,9 @@ def simulate_design(config: Mapping[str, Any] | None = None, **settings: Any) ->
     info = mechanism_info(mech)
     x = np.asarray(config["design"], dtype=float)
     shown = ", ".join(f"{n}={v:g}" for n, v in zip(info["variables"], x))
-    if mech == "slider-crank":
-        if not x[0] < x[1]:
-            raise InputError(f"--design {shown}: the crank l2 = {x[0]:g} mm is not shorter than the rod l3 = {x[1]:g} "
-                             f"mm, so the crank cannot turn fully (Eq. 25); choose l2 < l3")
-    else:
-        ok, reason = four_bar_assembly(*x)
-        if not bool(ok):
-            raise InputError(f"--design {shown}: this four-bar cannot turn its crank fully (Eq. 31): {reason}")
+    why = info["spec"].design_error(x)  # the mechanism's own assembly rule (e.g. Eq. 25 or Eq. 31)
+    if why is not None:
+        raise InputError(f"--design {shown}: {why}")
     try:
         r = info["simulate"](x, **config["model_options"])
     except (TypeError, ValueError) as exc:

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numbers
 
+from ..mechanics import list_mechanisms
+
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -69,11 +71,14 @@ _PROBLEM = _obj(
 )
 _FILES = _obj(["results", "config", "data", "figures", "reports"], {
     "results": _STR, "config": _STR, "data": _STRS, "figures": _STRS, "reports": _STRS})
+#: the registered mechanisms; refreshed on each validation, so a mechanism registered after this
+#: module was imported (a user's linkage) validates too
+_MECHANISM = {"enum": list(list_mechanisms())}
 _COMMON = {
     "schema": {"const": SCHEMA_ID},
     "kind": {"enum": ["synthesis", "pareto", "simulation"]},
     "created": _STR,
-    "mechanism": {"enum": ["slider-crank", "four-bar"]},
+    "mechanism": _MECHANISM,
     "package": _obj(["name", "version"], {"name": _STR, "version": _STR}),
     "versions": {"type": "object", "additionalProperties": _STR},
     "platform": _STR,
@@ -217,6 +222,7 @@ def validate_results(doc: Any, schema: Mapping[str, Any] | None = None) -> list[
         if kind not in RESULTS_SCHEMAS:
             return [f"$.kind: must be one of {list(RESULTS_SCHEMAS)}; got {kind!r}"]
         schema = RESULTS_SCHEMAS[kind]
+    _MECHANISM["enum"][:] = list_mechanisms()
     errors: list[str] = []
     _check(doc, schema, "$", errors)
     return errors

@@ -2,7 +2,9 @@
 
 import pytest
 
-from flexmech_problems.runs._config import _check_four_bar_box
+from flexmech_problems import get_mechanism
+
+_check_four_bar_box = get_mechanism("four-bar").check_box  # the box check lives in the mechanism's spec
 
 
 def test_zero_margin_is_not_printed_as_minus_zero():
