@@ -41,7 +41,7 @@ from ._ica import (
     normalized_power,
     revolve,
 )
-from ._registry import ALGORITHM_NAMES, get_algorithm, list_algorithms
+from ._registry import ALGORITHM_NAMES, ALIASES, canonical_algorithm, get_algorithm, list_algorithms
 from ._sa import (
     SA,
     corana_step_update,
@@ -60,6 +60,8 @@ __all__ = [
     "SingleObjectiveMetaheuristic",
     # factory
     "ALGORITHM_NAMES",
+    "ALIASES",
+    "canonical_algorithm",
     "get_algorithm",
     "list_algorithms",
     # shared helpers

@@ -40,14 +40,14 @@ if TYPE_CHECKING:
     from pymoo.core.algorithm import Algorithm
     from pymoo.core.problem import Problem
 
-__all__ = ["ALIASES", "ALGORITHM_NAMES", "get_algorithm", "list_algorithms"]
+__all__ = ["ALIASES", "ALGORITHM_NAMES", "canonical_algorithm", "get_algorithm", "list_algorithms"]
 
 #: canonical names, in the paper's order, then the multi-objective ones
 ALGORITHM_NAMES = ("GA", "SA", "DE", "PSO", "ICA", "ABC", "AC", "NSGA2", "NSGA3", "MOEAD")
 
 #: alternative spellings (upper-case) -> canonical name
 ALIASES = {"ACOR": "AC", "ACO_R": "AC", "ACO": "AC", "NSGA-II": "NSGA2",
-           "NSGA-III": "NSGA3", "MOEA/D": "MOEAD"}
+           "NSGA-III": "NSGA3", "MOEA/D": "MOEAD", "NSGAII": "NSGA2", "NSGAIII": "NSGA3"}
 
 _MULTI = ("NSGA2", "NSGA3", "MOEAD")
 
@@ -169,6 +169,21 @@ def _check_options(key, kwargs, classes, ours):
             lo_s = ("(" if low_open else "[") + f"{low:g}"
             hi_s = "inf)" if high is None else f"{high:g}" + (")" if high_open else "]")
             raise ValueError(f"{key}: option {name} must be {'an' if kind == _INT else 'a'} {kind} in {lo_s}, {hi_s}; got {_fmt(v)}")
+
+
+def canonical_algorithm(name: str) -> str:
+    """The canonical name of an algorithm: case-insensitive, aliases resolved (``"acor"`` ->
+    ``"AC"``, ``"NSGA-II"`` -> ``"NSGA2"``). The one canonicaliser of the package: the command
+    line, configurations and campaigns all call it.
+
+    Raises ``ValueError`` naming the valid names.
+
+    Examples
+    --------
+    >>> canonical_algorithm("aco_r"), canonical_algorithm("nsga-ii")
+    ('AC', 'NSGA2')
+    """
+    return _canonical(name)
 
 
 def _canonical(name: str) -> str:

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from .._signals import Terminated, sigterm_as_interrupt
-from ..runs._config import (
+from ..runs import (
     ALGORITHMS_SINGLE,
     DEFAULT_BUDGET,
     DEFAULT_MODEL,
@@ -15,13 +15,20 @@ from ..runs._config import (
     PAPER_BUDGET,
     REPORT_FORMATS,
     InputError,
-    _choice_list,
+    format_header,
+    format_summary,
+    load_results,
     make_config,
+    make_report,
+    parse_choices,
+    plan_output,
+    run_pareto,
+    run_synthesis,
+    simulate_design,
+    target_warnings,
+    write_results,
 )
-from ..runs._outdir import plan_output
 from ._progress import ProgressBar
-from ..runs._report import format_header, format_summary, load_results, make_report
-from ..runs._runs import run_pareto, run_synthesis, simulate_design, target_warnings, write_results
 
 from typing import TYPE_CHECKING
 
@@ -263,8 +270,8 @@ def _run_and_write(command, args, runner):
 
 
 def _cmd_report(args):
-    formats = _choice_list(args.formats, FIGURE_FORMATS, "--format") if args.formats else None
-    report = _choice_list(args.report, REPORT_FORMATS, "--report", allow_empty=True)
+    formats = parse_choices(args.formats, FIGURE_FORMATS, "--format") if args.formats else None
+    report = parse_choices(args.report, REPORT_FORMATS, "--report", allow_empty=True)
     bar = None if args.quiet else ProgressBar(sys.stderr)
     try:
         written = make_report(args.directory, formats=formats, report=report, embed=args.embed,

@@ -1,6 +1,7 @@
 """pymoo problems: the paper's syntheses, their constraints and the benchmark registry."""
 
 from ._base import INFEASIBLE_ERROR, SynthesisProblem
+from ._identifiability import undetermined_summary
 from .examples import conflicting_slider_crank_target
 from .four_bar_design import FourBarDesign
 from .four_bar import FOUR_BAR_TARGET, FourBarMultiObjective, FourBarSynthesis
@@ -30,4 +31,5 @@ __all__ = [
     "list_problems",
     "paper_model",
     "register_problems",
+    "undetermined_summary",
 ]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..mechanics import SLIDER_CRANK_UNITS, SLIDER_CRANK_VARIABLES, get_mechanism, simulate_slider_crank
-from ..mechanics import _fused_slider_crank as _fsc
+from ..mechanics import fused as _fsc
 from ._base import SynthesisProblem
 
 from typing import TYPE_CHECKING

@@ -16,21 +16,19 @@ True
 """
 
 from ._config import (
-    ALGORITHMS_MULTI,
-    ALGORITHMS_SINGLE,
-    CONFIG_KEYS,
     DEFAULT_BUDGET,
     DEFAULT_MODEL,
+    FIGURE_FORMATS,
     PAPER_BUDGET,
-    InputError,
+    REPORT_FORMATS,
     check_box,
-    load_config,
     make_config,
     mechanism_info,
     model_options_for,
     parse_design,
-    to_toml,
 )
+from ._parsing import ALGORITHMS_MULTI, ALGORITHMS_SINGLE, InputError, parse_choices
+from ._toml import CONFIG_KEYS, load_config, to_toml
 from ._outdir import OutputTakenError, atomic_directory, check_writable, output_lock, plan_output
 from ._report import format_header, format_summary, load_results, make_report, results_figures, summary_tables
 from ._runs import (
@@ -38,15 +36,13 @@ from ._runs import (
     ProgressEvent,
     RunResults,
     build_problem,
-    read_series_csv,
     run_pareto,
     run_synthesis,
-    series_unit,
     simulate_design,
     target_warnings,
     write_results,
-    write_series_csv,
 )
+from ._series import read_series_csv, series_unit, write_series_csv
 from ._schema import RESULTS_SCHEMAS, SCHEMA_ID, validate_results
 
 __all__ = [
@@ -55,10 +51,12 @@ __all__ = [
     "CONFIG_KEYS",
     "DEFAULT_BUDGET",
     "DEFAULT_MODEL",
+    "FIGURE_FORMATS",
     "InputError",
     "MATCH_TOLERANCE",
     "OutputTakenError",
     "PAPER_BUDGET",
+    "REPORT_FORMATS",
     "ProgressEvent",
     "RESULTS_SCHEMAS",
     "RunResults",
@@ -76,6 +74,7 @@ __all__ = [
     "mechanism_info",
     "model_options_for",
     "output_lock",
+    "parse_choices",
     "parse_design",
     "plan_output",
     "read_series_csv",

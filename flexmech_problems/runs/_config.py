@@ -1,4 +1,6 @@
-"""Run configurations: defaults, TOML files, flags, and the CADMS-style input checks.
+"""Run configurations: defaults, the mechanism-aware checks, and :func:`make_config`.
+
+Parsing of single values is in ``_parsing.py``, the TOML file format in ``_toml.py``.
 
 A configuration is a plain, JSON-serialisable dict. :func:`make_config` builds a complete and
 checked one from a TOML file and/or settings (flags override the file); every problem it finds
@@ -7,10 +9,6 @@ raises :class:`InputError` with one line saying what is wrong and how to fix it.
 
 from __future__ import annotations
 
-import math
-import numbers
-import re
-import tomllib
 from functools import lru_cache
 from pathlib import Path
 
@@ -19,6 +17,24 @@ import numpy as np
 from ..mechanics import MECHANISMS, ModelOptions, canonical_mechanism, get_mechanism, list_mechanisms
 from ..problems import paper_model
 from ..synthesis import NORMALIZATIONS, responses_of
+from ._parsing import (
+    ALGORITHMS_MULTI,
+    ALGORITHMS_SINGLE,
+    InputError,
+    _algorithms,
+    _bool,
+    _choice_list,
+    _int,
+    _multi_algorithm,
+    _number,
+    _objectives,
+    _parse_bounds,
+    _positive,
+    _synthesis,
+    _tokens,
+    _weights,
+)
+from ._toml import _INTERNAL_KEYS, CONFIG_KEYS, load_config, to_toml
 
 from typing import TYPE_CHECKING
 
@@ -52,17 +68,7 @@ __all__ = [
 ]
 
 
-class InputError(ValueError):
-    """Bad input. The message is one line: what is wrong and how to fix it."""
-
-
 COMMANDS = ("simulate", "synthesize", "pareto")
-#: the paper's seven techniques, in its order
-ALGORITHMS_SINGLE = ("GA", "SA", "DE", "PSO", "ICA", "ABC", "AC")
-#: multi-objective algorithms that handle the problems' constraints (pymoo's MOEA/D does not)
-ALGORITHMS_MULTI = ("NSGA2", "NSGA3")
-_ALIASES = {"ACOR": "AC", "ACO_R": "AC", "ACO": "AC", "NSGA-II": "NSGA2", "NSGA-III": "NSGA3",
-            "MOEA/D": "MOEAD", "NSGAII": "NSGA2", "NSGAIII": "NSGA3"}
 #: default budget (pop_size, n_gen): all seven algorithms finish in seconds
 DEFAULT_BUDGET = (30, 100)
 #: the paper's budget
@@ -76,20 +82,6 @@ MODEL_PRESETS = ("paper", "full")
 DEFAULT_MODEL = "paper"
 #: model options that have a flag of their own
 MODEL_FLAGS = ("zeta", "n_elements", "slider", "initial_state", "geometric_stiffness", "rotating_frame")
-
-#: every key a configuration (TOML file or settings) may hold, with what it applies to
-CONFIG_KEYS = {
-    "mechanism": "all", "model": "all", "model_options": "all", "out": "all", "force": "all",
-    "formats": "all", "quiet": "all",
-    "design": "simulate",
-    "synthesis": "synthesize", "algorithms": "synthesize",
-    "algorithm": "pareto", "objectives": "pareto", "weighted_de": "pareto",
-    "weights": "synthesize, pareto", "pop": "synthesize, pareto", "gens": "synthesize, pareto",
-    "seed": "synthesize, pareto", "normalization": "synthesize, pareto", "target": "synthesize, pareto",
-    "bounds": "synthesize, pareto", "report": "synthesize, pareto",
-}
-_INTERNAL_KEYS = ("command", "config_file")
-
 
 # -- mechanisms -----------------------------------------------------------------------------
 def mechanism_info(mechanism: str) -> dict:
@@ -171,33 +163,6 @@ def model_options_for(mechanism: str, model: str, overrides: Mapping[str, Any] |
     return opts
 
 
-# -- parsing helpers ------------------------------------------------------------------------
-def _tokens(value, what):
-    if isinstance(value, str):
-        return [t for t in re.split(r"[,\s]+", value.strip()) if t]
-    if isinstance(value, (list, tuple)):
-        out = []
-        for v in value:
-            out.extend(_tokens(v, what) if isinstance(v, str) else [v])
-        return out
-    raise InputError(f"{what}: expected a list or a comma-separated string; got {value!r}")
-
-
-def _number(value, what):
-    if isinstance(value, bool):
-        raise InputError(f"{what}: {value!r} is not a number")
-    if isinstance(value, numbers.Real):
-        v = float(value)
-    else:
-        try:
-            v = float(str(value).strip())
-        except ValueError:
-            raise InputError(f"{what}: {value!r} is not a number") from None
-    if not math.isfinite(v):
-        raise InputError(f"{what}: {value!r} is not a finite number")
-    return v
-
-
 def parse_design(value: str | Sequence[float] | Mapping[str, float] | None, mechanism: str,
                  what: str = "--design") -> list[float]:
     """A design vector (paper units) from values or ``NAME=VALUE`` pairs.
@@ -253,41 +218,6 @@ def parse_design(value: str | Sequence[float] | Mapping[str, float] | None, mech
     return design
 
 
-def _positive(v, what, unit):
-    if v <= 0:
-        raise InputError(f"{what} = {v:g} {unit}: must be > 0")
-    return v
-
-
-def _parse_bounds(value, source):
-    """``{name: (low, high)}`` from a dict, ``NAME=LO:HI`` strings or a list of them."""
-    out = {}
-    if value is None:
-        return out
-    if isinstance(value, dict):
-        items = list(value.items())
-    else:
-        items = []
-        for tok in _tokens(value, source):
-            if not isinstance(tok, str) or "=" not in tok:
-                raise InputError(f"{source} {tok!r}: write NAME=LOW:HIGH, e.g. l2=20:80")
-            name, rng = tok.split("=", 1)
-            items.append((name, rng))
-    for name, rng in items:
-        name = str(name).strip()
-        where = f"{source} {name}"
-        if isinstance(rng, str):
-            parts = rng.split(":")
-            if len(parts) != 2:
-                raise InputError(f"{where}={rng}: write NAME=LOW:HIGH with a colon, e.g. {name}=20:80")
-        elif isinstance(rng, (list, tuple)) and len(rng) == 2:
-            parts = list(rng)
-        else:
-            raise InputError(f"{where}: give [low, high] (TOML) or {name}=LOW:HIGH (flag); got {rng!r}")
-        out[name] = (_number(parts[0], f"{where} low bound"), _number(parts[1], f"{where} high bound"))
-    return out
-
-
 def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray, FloatArray]:
     """Merge ``bounds`` into the paper's box and check it the way CADMS did, and better.
 
@@ -317,7 +247,7 @@ def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray,
     >>> check_box("slider-crank", {"l2": (300, 400), "l3": (200, 300)})  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    flexmech_problems.runs._config.InputError: bounds l2=300:400 mm and l3=200:300 mm: the crank is never ...
+    flexmech_problems.runs.InputError: bounds l2=300:400 mm and l3=200:300 mm: the crank is never ...
     """
     info = mechanism_info(mechanism)
     names, units = info["variables"], info["units"]
@@ -342,217 +272,6 @@ def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray,
     except ValueError as exc:
         raise InputError(str(exc)) from None
     return lo, hi
-
-
-# -- lists of names -------------------------------------------------------------------------
-def _algorithm_name(name, what):
-    key = str(name).strip().upper()
-    key = _ALIASES.get(key, key)
-    known = ALGORITHMS_SINGLE + ALGORITHMS_MULTI + ("MOEAD",)
-    if key not in known:
-        raise InputError(f"{what}: unknown algorithm {name!r}; choose among {', '.join(ALGORITHMS_SINGLE)} "
-                         f"(single-objective) or {', '.join(ALGORITHMS_MULTI)} (flexmech pareto)")
-    return key
-
-
-def _algorithms(value):
-    toks = _tokens(value, "--algorithms")
-    if len(toks) == 1 and str(toks[0]).strip().lower() == "all":
-        return list(ALGORITHMS_SINGLE)
-    if not toks:
-        raise InputError(f"--algorithms: give at least one of {', '.join(ALGORITHMS_SINGLE)} (or all)")
-    out = []
-    for t in toks:
-        key = _algorithm_name(t, "--algorithms")
-        if key not in ALGORITHMS_SINGLE:
-            raise InputError(f"--algorithms: {key} is a multi-objective algorithm; run it with 'flexmech pareto "
-                             f"MECHANISM --algorithm {key}', or choose among {', '.join(ALGORITHMS_SINGLE)}")
-        if key in out:
-            raise InputError(f"--algorithms: {key} is listed twice; list each algorithm once")
-        out.append(key)
-    return out
-
-
-def _multi_algorithm(value):
-    key = _algorithm_name(value, "--algorithm")
-    if key == "MOEAD":
-        raise InputError("--algorithm MOEAD: pymoo's MOEA/D cannot handle the problems' constraints; "
-                         "use NSGA2 or NSGA3")
-    if key not in ALGORITHMS_MULTI:
-        raise InputError(f"--algorithm {key}: pareto needs a multi-objective algorithm (NSGA2 or NSGA3); to add "
-                         f"DE on the weighted sum, pass --weighted-de")
-    return key
-
-
-def _synthesis(value, info):
-    key = str(value).strip().lower().replace("-", "_")
-    if key not in info["syntheses"]:
-        shown = ", ".join(s.replace("_", "-") for s in info["syntheses"])
-        raise InputError(f"--synthesis: unknown synthesis response {value!r} for the {info['mechanism']}; "
-                         f"choose one of {shown}")
-    return key
-
-
-def _objectives(value, info):
-    names = tuple(info["responses"])
-    if value is None:
-        return list(names)
-    out = []
-    for t in _tokens(value, "--objectives"):
-        key = str(t).strip().lower().replace("-", "_")
-        if key not in names:
-            shown = ", ".join(n.replace("_", "-") for n in names)
-            raise InputError(f"--objectives: unknown response {t!r} for the {info['mechanism']}; choose among {shown}")
-        if key in out:
-            raise InputError(f"--objectives: {key} is listed twice; list each response once")
-        out.append(key)
-    if len(out) < 2:
-        raise InputError(f"--objectives: a front needs at least two responses; got {', '.join(out) or 'none'}")
-    return out
-
-
-def _weights(value, names, what="--weights"):
-    """``{name: w}`` over ``names`` from a dict, ``"a=0.4,b=0.3"`` or values in ``names`` order."""
-    if isinstance(value, dict):
-        pairs = list(value.items())
-    else:
-        toks = _tokens(value, what)
-        if toks and all(isinstance(t, str) and "=" in t for t in toks):
-            pairs = [tuple(t.split("=", 1)) for t in toks]
-        else:
-            if len(toks) != len(names):
-                raise InputError(f"{what}: expected {len(names)} values for {', '.join(names)} or NAME=VALUE pairs; "
-                                 f"got {len(toks)}")
-            pairs = list(zip(names, toks))
-    w = {}
-    for name, v in pairs:
-        key = str(name).strip().lower().replace("-", "_")
-        if key not in names:
-            raise InputError(f"{what}: unknown response {name!r}; the weights apply to {', '.join(names)}")
-        x = _number(v, f"{what} {key}")
-        if x < 0:
-            raise InputError(f"{what} {key}={x:g}: weights must be >= 0")
-        w[key] = x
-    if sum(w.values()) <= 0:
-        raise InputError(f"{what}: at least one weight must be > 0")
-    return {n: w[n] for n in names if n in w}
-
-
-def _choice_list(value, allowed, what, allow_empty=False):
-    toks = [str(t).strip().lower() for t in _tokens(value, what)]
-    if allow_empty and (not toks or toks == ["none"]):
-        return []
-    out = []
-    for t in toks:
-        if t not in allowed:
-            raise InputError(f"{what}: unknown format {t!r}; choose among {', '.join(allowed)}")
-        if t not in out:
-            out.append(t)
-    if not out:
-        raise InputError(f"{what}: give at least one of {', '.join(allowed)}")
-    return out
-
-
-def _int(value, what, minimum):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        try:
-            value = int(str(value).strip())
-        except ValueError:
-            raise InputError(f"{what}: {value!r} is not a whole number") from None
-    if value < minimum:
-        raise InputError(f"{what} = {value}: must be >= {minimum}")
-    return int(value)
-
-
-def _bool(value, what):
-    if not isinstance(value, bool):
-        raise InputError(f"{what} must be true or false; got {value!r}")
-    return value
-
-
-# -- TOML -----------------------------------------------------------------------------------
-def load_config(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read a TOML configuration file.
-
-    Parameters
-    ----------
-    path : str or Path
-        A TOML file whose keys are those of :data:`CONFIG_KEYS` (the flags' long names with
-        underscores; tables ``[model_options]``, ``[target]``, ``[bounds]``, ``[weights]``).
-        A relative ``target.file`` is taken relative to the file's folder.
-
-    Returns
-    -------
-    dict
-        The settings, with ``config_file`` set to the file's absolute path.
-
-    Raises
-    ------
-    InputError
-        If the file cannot be read, is not valid TOML, or holds an unknown key.
-    """
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise InputError(f"--config {path}: cannot read the file ({exc.strerror}); "
-                         f"give the path of a TOML file") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"--config {path}: not valid TOML: {exc}") from None
-    for key in data:
-        if key not in CONFIG_KEYS:
-            raise InputError(f"--config {path}: unknown key {key!r}; allowed keys: {', '.join(CONFIG_KEYS)}")
-    for key in ("model_options", "target", "bounds"):
-        if key in data and not isinstance(data[key], dict):
-            raise InputError(f"--config {path}: {key} must be a table ([{key}]); got {data[key]!r}")
-    target = data.get("target")
-    if target:
-        bad = [k for k in target if k not in ("file", "design")]
-        if bad:
-            raise InputError(f"--config {path}: unknown key {bad[0]!r} in [target]; "
-                             f"use file = \"...\" or design = [...]")
-        if target.get("file"):
-            f = Path(str(target["file"])).expanduser()
-            target["file"] = str(f if f.is_absolute() else (path.parent / f).resolve())
-    data["config_file"] = str(path.resolve())
-    return data
-
-
-def to_toml(config: dict) -> str:
-    """A configuration as a TOML document :func:`load_config` reads back (``force`` omitted)."""
-    lines = [f"# flexmech {config.get('command', '')} configuration; rerun with",
-             f"#   flexmech {config.get('command', 'synthesize')} --config config.toml --out NEW_DIR", ""]
-    tables = []
-    for key, value in config.items():
-        if key in _INTERNAL_KEYS or key == "force" or value is None:
-            continue
-        if isinstance(value, dict):
-            tables.append((key, value))
-        else:
-            lines.append(f"{key} = {_toml_value(value)}")
-    for key, table in tables:
-        items = {k: v for k, v in table.items() if v is not None}
-        if not items and key != "model_options":
-            continue
-        lines += ["", f"[{key}]"]
-        lines += [f"{k} = {_toml_value(v)}" for k, v in items.items()]
-    return "\n".join(lines) + "\n"
-
-
-def _toml_value(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, numbers.Integral):
-        return str(int(v))
-    if isinstance(v, numbers.Real):
-        return repr(float(v))
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    raise TypeError(f"cannot write {v!r} to TOML")
 
 
 # -- the configuration ----------------------------------------------------------------------

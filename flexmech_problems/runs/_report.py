@@ -19,6 +19,7 @@ from ..synthesis import responses_of
 from ._config import InputError
 from ._outdir import RESULTS_FILE, atomic_directory, check_writable
 from ._schema import validate_results
+from ._series import read_series_csv
 
 from typing import TYPE_CHECKING
 
@@ -65,7 +66,6 @@ def load_results(directory: str | os.PathLike[str]) -> dict[str, Any]:
 
 
 def _read_series(directory, rel):
-    from ._runs import read_series_csv
 
     path = Path(directory) / rel
     if not path.is_file():

@@ -9,14 +9,12 @@ atomically.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import platform
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
-from importlib import metadata
 from pathlib import Path
 from typing import Callable
 
@@ -24,16 +22,16 @@ import numpy as np
 from pymoo.core.callback import Callback
 from pymoo.optimize import minimize
 
+from .._provenance import RUN_PACKAGES, package_versions
 from ..algorithms import get_algorithm
 from ..plotting import algorithm_color
 from ..problems import get_problem
-from ..problems._identifiability import undetermined_summary
+from ..problems import undetermined_summary
 from ..synthesis import Target, responses_of
-from ..synthesis.target import CSV_COLUMN
-from ..synthesis.target import write_series_csv as _write_series_csv
 from ._config import InputError, make_config, mechanism_info, to_toml
 from ._outdir import RESULTS_FILE, OutputTakenError, atomic_directory, plan_output
 from ._schema import SCHEMA_ID
+from ._series import read_series_csv, series_unit, write_series_csv
 
 from typing import TYPE_CHECKING
 
@@ -60,7 +58,6 @@ __all__ = [
     "write_series_csv",
 ]
 
-_DEPENDENCIES = ("numpy", "scipy", "numba", "pymoo", "optuna", "matplotlib")
 
 
 @dataclass(frozen=True)
@@ -130,13 +127,7 @@ class RunResults:
 
 # -- small helpers ----------------------------------------------------------------------------
 def _versions() -> dict:
-    out = {"python": platform.python_version()}
-    for name in _DEPENDENCIES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:  # pragma: no cover - all are dependencies
-            out[name] = "not installed"
-    return out
+    return {"python": platform.python_version(), **package_versions(RUN_PACKAGES, missing="not installed")}
 
 
 def _header(kind, mechanism, config) -> dict:
@@ -192,62 +183,6 @@ def _weighted(F, names, weights):
     for name, w in weights.items():
         acc = acc + w * F[:, names.index(name)]
     return acc
-
-
-def series_unit(key: str) -> str:
-    """SI unit of an engine response by its name (``"slider_velocity"`` -> ``"m/s"``)."""
-    if key.endswith("_force"):
-        return "N"
-    if key.endswith("_angle"):
-        return "rad"
-    if key.endswith("_velocity"):
-        return "m/s"
-    if key.endswith("_acceleration"):
-        return "m/s^2"
-    return "m"
-
-
-# -- CSV of time series -----------------------------------------------------------------------
-def write_series_csv(path: str | os.PathLike[str], t: npt.ArrayLike,
-                     series: Mapping[str, npt.ArrayLike]) -> None:
-    """Write time series as CSV: ``t [s]`` then ``name [unit]`` columns (paths as ``_x``/``_y``).
-
-    The format is the one :meth:`flexmech_problems.Target.from_csv` reads, so an optimum's
-    responses can serve as a target. NaN (a design that could not be simulated) is written
-    ``nan``.
-    """
-    _write_series_csv(path, t, series, series_unit)
-
-
-def read_series_csv(path: str | os.PathLike[str]) -> tuple[FloatArray, dict[str, FloatArray]]:
-    """Read a file written by :func:`write_series_csv` (or ``Target.to_csv``).
-
-    Returns
-    -------
-    (ndarray, dict)
-        The times (s) and ``{name: array}`` in the file's units (SI for files written here);
-        ``name_x``/``name_y`` column pairs become (n_t, 2) paths.
-    """
-    with open(path, newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r]
-    names = []
-    for h in rows[0]:
-        m = CSV_COLUMN.match(h)
-        if not m:
-            raise InputError(f"{path}: column header {h!r} must read 'name [unit]'")
-        names.append(m.group(1))
-    data = np.array([[float(c) for c in r] for r in rows[1:]], dtype=float).reshape(len(rows) - 1, len(names))
-    t = data[:, 0]
-    out, j = {}, 1
-    while j < len(names):
-        n = names[j]
-        if n.endswith("_x") and j + 1 < len(names) and names[j + 1] == n[:-2] + "_y":
-            out[n[:-2]] = data[:, j:j + 2].copy()
-            j += 2
-        else:
-            out[n] = data[:, j].copy()
-            j += 1
-    return t, out
 
 
 # -- problems ---------------------------------------------------------------------------------

@@ -21,16 +21,14 @@ from __future__ import annotations
 
 import copy
 import os
-import platform
-import socket
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from .presets import DEFAULT_STATISTICS, preset_config
-from .runner import RunSpec, package_versions, run_one
-from .store import ResultStore
+from .._provenance import machine_info
+from .runner import RunSpec, package_versions, run_one  # noqa: F401  (package_versions: re-exported)
+from .store import ResultStore, _opened
 
 from typing import TYPE_CHECKING
 
@@ -60,29 +58,13 @@ class CampaignExistsError(RuntimeError):
     """The store already holds finished runs of this campaign and ``resume`` was not asked."""
 
 
-def machine_info() -> dict:
-    """The machine and software a campaign ran on (for the store's sessions and the report)."""
-    try:
-        affinity = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        affinity = None
-    return {
-        "hostname": socket.gethostname(),
-        "platform": platform.platform(),
-        "machine": platform.machine(),
-        "processor": platform.processor() or None,
-        "python": sys.version.split()[0],
-        "cpu_count": os.cpu_count(),
-        "cpus_available": affinity,
-        "versions": package_versions(),
-    }
-
-
 def _canonical_algorithm(name, where):
-    from ..algorithms._registry import ALGORITHM_NAMES, ALIASES
+    from ..algorithms import ALGORITHM_NAMES, canonical_algorithm
 
-    key = str(name).strip().upper()
-    key = ALIASES.get(key, key)
+    try:
+        key = canonical_algorithm(str(name))  # the package's one canonicaliser
+    except ValueError:
+        key = None
     single = [n for n in ALGORITHM_NAMES if n not in ("NSGA2", "NSGA3", "MOEAD")]
     if key not in single:
         raise CampaignConfigError(f"{where}: unknown or multi-objective algorithm {name!r}; "
@@ -532,24 +514,6 @@ class Campaign:
         if out is None:
             raise ValueError("give out_dir (the campaign sets no report folder)")
         return write_report(self, store, out, command=command, figures=figures)
-
-
-class _opened:
-    """``with _opened(store_or_path) as st`` opens a path, or passes a ResultStore through."""
-
-    def __init__(self, store):
-        self.store = store
-        self.own = not isinstance(store, ResultStore)
-
-    def __enter__(self):
-        if self.own:
-            self.store = ResultStore(self.store)
-        return self.store
-
-    def __exit__(self, *exc):
-        if self.own:
-            self.store.close()
-        return False
 
 
 def _watch_parent(parent_pid, interval):

@@ -91,8 +91,7 @@ def _error(prog, message):
 
 def _campaign_main(argv, prog):
     from .._signals import Terminated
-    from ..runs._config import InputError
-    from ..runs._outdir import check_writable
+    from ..runs import InputError, check_writable
     from .campaign import Campaign, CampaignConfigError, CampaignExistsError
     from .store import StoreError
 

@@ -161,7 +161,8 @@ def write_report(campaign: Campaign, store: ResultStore | str | os.PathLike[str]
     """
     from .._citation import paper_reference
     from .._version import __version__
-    from .campaign import _opened, machine_info
+    from .._provenance import machine_info
+    from .store import _opened
     from .stats import campaign_statistics
 
     out_dir = Path(out_dir)

@@ -23,6 +23,9 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from pymoo.core.callback import Callback
 
+from .._provenance import CAMPAIGN_PACKAGES as _VERSION_PACKAGES
+from .._provenance import package_versions as _package_versions
+
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -30,28 +33,9 @@ if TYPE_CHECKING:
 
 __all__ = ["BestSoFar", "RunSpec", "budget_hash", "package_versions", "run_one"]
 
-_VERSION_PACKAGES = ("flexmech-problems", "numpy", "scipy", "numba", "pymoo", "matplotlib", "dask", "distributed")
-_versions_cache = None
-
-
 def package_versions() -> dict:
     """Installed versions of the packages a run depends on (None where absent)."""
-    global _versions_cache
-    if _versions_cache is None:
-        from importlib import metadata
-
-        from .._version import __version__
-
-        out: dict[str, str | None] = {}
-        for name in _VERSION_PACKAGES:
-            try:
-                out[name] = metadata.version(name)
-            except metadata.PackageNotFoundError:
-                out[name] = None
-        # this package's own version from its one source, not from (possibly stale) install metadata
-        out["flexmech-problems"] = __version__
-        _versions_cache = out
-    return dict(_versions_cache)
+    return _package_versions(_VERSION_PACKAGES)
 
 
 def _canonical_json(obj) -> str:

@@ -441,3 +441,21 @@ class ResultStore:
     def integrity_check(self) -> str:
         """SQLite's ``PRAGMA integrity_check`` ('ok' for a sound file)."""
         return self._con.execute("PRAGMA integrity_check").fetchone()[0]
+
+
+class _opened:
+    """``with _opened(store_or_path) as st`` opens a path, or passes a ResultStore through."""
+
+    def __init__(self, store):
+        self.store = store
+        self.own = not isinstance(store, ResultStore)
+
+    def __enter__(self):
+        if self.own:
+            self.store = ResultStore(self.store)
+        return self.store
+
+    def __exit__(self, *exc):
+        if self.own:
+            self.store.close()
+        return False
