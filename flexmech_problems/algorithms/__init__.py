@@ -42,6 +42,7 @@ from ._ica import (
     revolve,
 )
 from ._registry import ALGORITHM_NAMES, ALIASES, canonical_algorithm, get_algorithm, list_algorithms
+from ._tracking import Best, BestSoFar, best_index, minimize_tracked
 from ._sa import (
     SA,
     corana_step_update,
@@ -61,6 +62,10 @@ __all__ = [
     # factory
     "ALGORITHM_NAMES",
     "ALIASES",
+    "Best",
+    "BestSoFar",
+    "best_index",
+    "minimize_tracked",
     "canonical_algorithm",
     "get_algorithm",
     "list_algorithms",

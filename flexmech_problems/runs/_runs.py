@@ -19,11 +19,9 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from pymoo.core.callback import Callback
-from pymoo.optimize import minimize
 
 from .._provenance import RUN_PACKAGES, package_versions
-from ..algorithms import get_algorithm
+from ..algorithms import BestSoFar, get_algorithm, minimize_tracked
 from ..plotting import algorithm_color
 from ..problems import get_problem
 from ..problems import undetermined_summary
@@ -292,38 +290,9 @@ def _problem_info(problem, config, target_info, objectives, weights) -> dict:
 
 
 # -- one algorithm ----------------------------------------------------------------------------
-class _Tracker(Callback):
-    """Best design per generation (feasible first, then the smallest objective)."""
-
-    def __init__(self, objective_of, running, on_generation=None):
-        super().__init__()
-        self.objective_of = objective_of
-        self.running = running
-        self.on_generation = on_generation
-        self.best = None  # (cv, f, x, e, g)
-        self.generation, self.n_eval, self.best_objective = [], [], []
-
-    def notify(self, algorithm):
-        pop = algorithm.opt
-        cand = None
-        if pop is not None and len(pop):
-            F = np.atleast_2d(pop.get("F"))
-            cv = np.asarray(pop.get("CV"), dtype=float).reshape(-1)
-            f = self.objective_of(F)
-            feas = cv <= 0
-            i = int(np.flatnonzero(feas)[np.argmin(f[feas])]) if feas.any() else int(np.argmin(cv))
-            G = pop.get("G")
-            g = np.atleast_2d(G)[i] if G is not None and np.size(G) else np.zeros(0)
-            cand = (max(float(cv[i]), 0.0), float(f[i]), np.array(pop.get("X")[i], dtype=float),
-                    np.array(np.atleast_2d(pop.get("E"))[i], dtype=float), np.array(g, dtype=float))
-        if cand is not None and (not self.running or self.best is None or cand[:2] < self.best[:2]):
-            self.best = cand
-        self.generation.append(int(algorithm.n_gen))
-        self.n_eval.append(int(algorithm.evaluator.n_eval))
-        ok = self.best is not None and self.best[0] <= 0
-        self.best_objective.append(self.best[1] if ok else float("nan"))
-        if self.on_generation is not None:
-            self.on_generation(self)
+def _best_objective(tracker):
+    """The tracker's best feasible objective per generation, NaN before the first feasible one."""
+    return [float("nan") if v is None else v for v in tracker.best_f]
 
 
 def _run_one(problem, name, config, *, objective_of, running, progress, index, count, label, role):
@@ -336,9 +305,10 @@ def _run_one(problem, name, config, *, objective_of, running, progress, index, c
     last = [0.0]
 
     def event(tr, done):
-        return ProgressEvent(label, index, count, tr.generation[-1] if tr.generation else 0, config["gens"],
-                             tr.n_eval[-1] if tr.n_eval else 0,
-                             tr.best_objective[-1] if tr.best_objective else float("nan"),
+        best = _best_objective(tr)
+        return ProgressEvent(label, index, count, tr.n_gen[-1] if tr.n_gen else 0, config["gens"],
+                             tr.n_evals[-1] if tr.n_evals else 0,
+                             best[-1] if best else float("nan"),
                              time.perf_counter() - t0, done=done, n_eval_max=budget)
 
     def on_generation(tr):
@@ -349,8 +319,9 @@ def _run_one(problem, name, config, *, objective_of, running, progress, index, c
             last[0] = now
             progress(event(tr, False))
 
-    tracker = _Tracker(objective_of, running, on_generation)
-    res = minimize(problem, algorithm, ("n_eval", budget), seed=config["seed"], callback=tracker, verbose=False)
+    # the front's pick (running=False) is the latest generation's best; a synthesis keeps the best ever
+    tracker = BestSoFar(objective_of, sources=("opt",), running=running, on_generation=on_generation)
+    res, tracker = minimize_tracked(problem, algorithm, ("n_eval", budget), seed=config["seed"], tracker=tracker)
     wall = time.perf_counter() - t0
     if progress is not None:
         progress(event(tracker, True))
@@ -358,7 +329,10 @@ def _run_one(problem, name, config, *, objective_of, running, progress, index, c
 
 
 def _run_record(problem, info, name, label, role, tracker, res, wall, config, best=None):
-    cv, f, x, e, g = best if best is not None else tracker.best
+    if best is None:
+        b = tracker.best
+        best = (max(b.cv, 0.0), b.f, b.x, b.errors, b.g)
+    cv, f, x, e, g = best
     return {
         "name": name,
         "label": label,
@@ -370,11 +344,11 @@ def _run_record(problem, info, name, label, role, tracker, res, wall, config, be
         "constraints": {n: float(v) for n, v in zip(problem.constraint_names, g)},
         "feasible": bool(cv <= 0),
         "n_eval": int(res.algorithm.evaluator.n_eval),
-        "n_gen": len(tracker.generation),
+        "n_gen": len(tracker.n_gen),
         "wall_time_s": float(wall),
         "seed": int(config["seed"]),
-        "history": {"generation": tracker.generation, "n_eval": tracker.n_eval,
-                    "best_objective": [_finite(v) for v in tracker.best_objective]},
+        "history": {"generation": list(tracker.n_gen), "n_eval": list(tracker.n_evals),
+                    "best_objective": [_finite(v) for v in _best_objective(tracker)]},
         "responses_file": f"data/responses_{name}.csv",
         "_x": x,
     }

@@ -5,8 +5,9 @@
 the columns of :class:`~flexmech_problems.studies.store.ResultStore`), never raises, and a failed
 run comes back with ``status = "failed"`` and its traceback.
 
-The per-generation history is kept by :class:`BestSoFar`, a pymoo ``Callback`` that stores, after
-each generation, the evaluations so far and the best feasible objective so far (no
+The per-generation history is kept by :class:`~flexmech_problems.algorithms.BestSoFar` (the
+package's one tracker, shared with ``flexmech synthesize``), a pymoo ``Callback`` that stores,
+after each generation, the evaluations so far and the best feasible objective so far (no
 ``save_history``: a 250-generation history is three short lists).
 """
 
@@ -20,11 +21,9 @@ import time
 import traceback
 from dataclasses import asdict, dataclass, field
 
-import numpy as np
-from pymoo.core.callback import Callback
-
 from .._provenance import CAMPAIGN_PACKAGES as _VERSION_PACKAGES
 from .._provenance import package_versions as _package_versions
+from ..algorithms import BestSoFar  # noqa: F401  (re-exported: the campaigns' tracker is the package's one)
 
 from typing import TYPE_CHECKING
 
@@ -95,58 +94,6 @@ class RunSpec:
         return asdict(self)
 
 
-def _better(f, cv, best):
-    """Deb's rules: feasible beats infeasible; then lower objective, or lower violation."""
-    if best is None:
-        return True
-    bf, bcv = best[0], best[1]
-    if cv <= 0 and bcv > 0:
-        return True
-    if cv <= 0 and bcv <= 0:
-        return f < bf
-    if cv > 0 and bcv > 0:
-        return cv < bcv
-    return False
-
-
-class BestSoFar(Callback):
-    """Best design so far and, per generation, ``(n_gen, n_evals, best feasible F)``.
-
-    ``best_f`` holds None for generations before the first feasible design. ``best`` is
-    ``(f, cv, x, errors)`` of the best design seen in ``algorithm.opt`` or ``algorithm.pop``.
-    """
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.n_gen: list[int] = []
-        self.n_evals: list[int] = []
-        self.best_f: list[float | None] = []
-        self.best: tuple[float, float, np.ndarray, np.ndarray | None] | None = None  # (f, cv, x, errors)
-
-    def notify(self, algorithm: Any) -> None:
-        """pymoo callback: record the best feasible objective after each generation."""
-        for pop in (algorithm.opt, algorithm.pop):
-            if pop is None or len(pop) == 0:
-                continue
-            F = np.asarray(pop.get("F"), dtype=float)[:, 0]
-            CV = pop.get("CV")
-            CV = np.zeros(len(F)) if CV is None else np.asarray(CV, dtype=float).reshape(len(F), -1)[:, 0]
-            feas = CV <= 0
-            i = int(np.flatnonzero(feas)[np.argmin(F[feas])]) if feas.any() else int(np.argmin(CV))
-            if _better(F[i], CV[i], self.best):
-                E = pop.get("E")
-                errors = None if E is None else np.asarray(E[i], dtype=float).copy()
-                self.best = (float(F[i]), float(CV[i]), np.asarray(pop.get("X")[i], dtype=float).copy(), errors)
-        self.n_gen.append(int(algorithm.n_iter))
-        self.n_evals.append(int(algorithm.evaluator.n_eval))
-        b = self.best
-        self.best_f.append(b[0] if b is not None and b[1] <= 0 else None)
-
-    def history(self) -> dict[str, list[Any]]:
-        """``{"n_gen", "n_evals", "best_f"}`` lists, one entry per generation."""
-        return {"n_gen": list(self.n_gen), "n_evals": list(self.n_evals), "best_f": list(self.best_f)}
-
-
 def _iso(t):
     return time.strftime("%Y-%m-%dT%H:%M:%S%z", time.localtime(t))
 
@@ -161,9 +108,7 @@ def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
     """
     if isinstance(spec, dict):
         spec = RunSpec(**spec)
-    from pymoo.optimize import minimize
-
-    from ..algorithms import get_algorithm
+    from ..algorithms import get_algorithm, minimize_tracked
     from ..problems import get_problem
 
     cfg = spec.config
@@ -181,14 +126,13 @@ def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
         if problem.n_obj != 1:
             raise ValueError(f"{spec.problem} has {problem.n_obj} objectives; campaigns need single-objective problems")
         algorithm = get_algorithm(spec.algorithm, pop_size=spec.pop_size, **spec.algorithm_options)
-        callback = BestSoFar()
         record["setup_s"] = time.perf_counter() - t0
         w0, c0 = time.perf_counter(), time.process_time()
-        res = minimize(problem, algorithm, spec.termination, seed=int(spec.seed), callback=callback,
-                       verbose=False, save_history=False)
+        res, callback = minimize_tracked(problem, algorithm, spec.termination, seed=int(spec.seed))
         record["wall_s"] = time.perf_counter() - w0
         record["cpu_s"] = time.process_time() - c0
-        f, cv, x, errors = callback.best  # type: ignore[misc]  # every generation records a best
+        best = callback.best  # every generation records a best
+        f, cv, x, errors = best.f, best.cv, best.x, best.errors
         names = list(getattr(problem, "error_names", ()))
         record.update({
             "status": "done", "best_f": f, "best_cv": max(cv, 0.0), "feasible": int(cv <= 0),

@@ -4,6 +4,7 @@ import threading
 import time
 from pathlib import Path
 
+import pymoo.optimize
 import pytest
 
 from flexmech_problems.runs import (
@@ -39,7 +40,8 @@ def test_unwritable_out_is_refused_before_any_work(tmp_path, monkeypatch, comman
     monkeypatch.chdir(tmp_path)
     (tmp_path / AFILE).write_text("a file\n")
     ran = []
-    monkeypatch.setattr(_runs, "minimize", lambda *a, **k: ran.append(1))  # no optimisation may start
+    # no optimisation may start (every run goes through pymoo's minimize, via algorithms.minimize_tracked)
+    monkeypatch.setattr(pymoo.optimize, "minimize", lambda *a, **k: ran.append(1))
     rc, out, err = run_cli(*command, "--out", where)
     assert rc == 2, err
     assert err.count("\n") == 1 and "Traceback" not in err and where in err, err

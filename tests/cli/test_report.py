@@ -3,6 +3,8 @@
 import json
 import shutil
 
+import pymoo.optimize
+
 from flexmech_problems.cli import make_report, validate_results
 from flexmech_problems.plotting import FIGURE_SIZES
 
@@ -20,7 +22,7 @@ def test_regenerates_without_rerunning(synth_run, tmp_path, monkeypatch):
     def no_rerun(*args, **kwargs):
         raise AssertionError("report must not rerun an optimisation or a simulation")
 
-    monkeypatch.setattr(runs, "minimize", no_rerun)
+    monkeypatch.setattr(pymoo.optimize, "minimize", no_rerun)  # what every run calls
     monkeypatch.setattr(runs, "simulate_design", no_rerun)
     rc, out, err = run_cli("report", d, "--format", "png,svg")
     assert rc == 0, err

@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pymoo.optimize
 import pytest
 
 import flexmech_problems as fm
@@ -280,12 +281,10 @@ def test_failure_while_writing_leaves_old_results(synth_run, tmp_path, monkeypat
 
 
 def test_interrupt_during_the_run_writes_nothing(tmp_path, monkeypatch):
-    import flexmech_problems.runs._runs as runs
-
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(runs, "minimize", interrupted)
+    monkeypatch.setattr(pymoo.optimize, "minimize", interrupted)  # what every run calls
     rc, out, err = run_cli("synthesize", "slider-crank", "--algorithms", "DE", *TINY, "--out", tmp_path / "r")
     assert rc == 130 and not (tmp_path / "r").exists() and list(tmp_path.iterdir()) == []
 
