@@ -29,7 +29,7 @@ from ._link import DIVERGENCE_SCALE, _D0, too_deformed
 from ._options import ModelOptions
 from .modal import interval_weights
 from .sections import rod_section
-from .slider_crank import _prepare, simulate_slider_crank, slider_guide_rates
+from .slider_crank import _prepare, slider_guide_rates
 
 __all__ = ["slider_crank_errors", "FUSED_KEYS", "available"]
 

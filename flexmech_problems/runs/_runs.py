@@ -38,9 +38,6 @@ if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
     from typing import Any
 
-    import numpy.typing as npt
-
-    from .._typing import FloatArray
 
 __all__ = [
     "MATCH_TOLERANCE",
