@@ -53,7 +53,7 @@ class ModelOptions:
     omega : float
         Crank angular velocity in rad/s (default 26.18, the paper's Table I: 250 rpm).
     zeta : float
-        Modal damping ratio of every mode, in [0, 1] (default 0.02; the paper gives none).
+        Modal damping ratio of every mode, in [0, 1) (default 0.02; the paper gives none).
     n_elements : int
         Dyad (Euler-Bernoulli) elements per flexible link, 2 to 64 (default 2, the paper's).
     slider : {"elastic", "kinematic"}
@@ -72,7 +72,7 @@ class ModelOptions:
 
     Raises
     ------
-    ValueError or TypeError
+    ValueError
         Naming the option, its value and the allowed range or choices.
 
     Examples
@@ -85,7 +85,7 @@ class ModelOptions:
     >>> fm.ModelOptions(zeta=1.5)
     Traceback (most recent call last):
     ...
-    ValueError: zeta = 1.5 -: must be <= 1.0
+    ValueError: zeta (-) must be finite and in [0, 1); got 1.5
     """
 
     omega: float = 26.18
