@@ -87,6 +87,7 @@ nav:
       - Notebooks: notebooks.md
       - How to cite: citing.md
       - Versions and deprecations: releases.md
+      - Architecture: architecture.md
   - API reference:
       - Overview: api/index.md
       - Mechanics: api/mechanics.md

@@ -137,7 +137,7 @@ def test_the_checker_sees_a_cycle_and_a_private_import():
 def test_the_docs_table_is_this_one():
     text = (ROOT.parent / "docs" / "architecture.md").read_text()
     for layer, allowed in LAYERS.items():
-        if layer == "studies":  # the deprecated alias of campaigns
+        if layer in ("studies", "data"):  # the deprecated alias of campaigns; package data (in the prose)
             continue
         m = re.search(rf"^\| `{layer}/` \|[^|]*\| ([^|]*) \|", text, flags=re.M)
         assert m, f"docs/architecture.md has no row for {layer}/"
