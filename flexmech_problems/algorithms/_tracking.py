@@ -50,6 +50,7 @@ class Best:
 
     @property
     def feasible(self) -> bool:
+        """Whether the design violates no constraint (``cv <= 0``)."""
         return self.cv <= 0
 
 

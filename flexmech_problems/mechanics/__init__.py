@@ -4,7 +4,7 @@ Nothing here imports pymoo or Optuna. Inputs are in the paper's units (mm, kg/m^
 response is SI.
 """
 
-from ._checks import ImplausibleInputWarning, check_time_grid
+from ._checks import ImplausibleInputWarning
 from ._link import SMALL_DEFORMATION
 from ._options import MODEL_PRESETS, ModelOptions
 from ._reference import TARGET_SECTION
@@ -37,7 +37,6 @@ __all__ = [
     "SynthesisTerm",
     "TARGET_SECTION",
     "canonical_mechanism",
-    "check_time_grid",
     "default_time_grid",
     "four_bar_assembly",
     "four_bar_kinematics",

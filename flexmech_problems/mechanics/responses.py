@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._checks import check_time_grid  # the grid check, public here beside the default grid
+
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     import numpy.typing as npt
 
-__all__ = ["Responses", "default_time_grid", "PAPER_T_END", "PAPER_N_POINTS"]
+__all__ = ["Responses", "check_time_grid", "default_time_grid", "PAPER_T_END", "PAPER_N_POINTS"]
 
 PAPER_T_END = 0.48  # s, two crank revolutions at 26.18 rad/s (Section 2.2)
 PAPER_N_POINTS = 121  # one sample every 0.004 s

@@ -9,7 +9,7 @@ from pymoo.core.problem import Problem
 
 from ..data import paper_tables
 from ..mechanics import SMALL_DEFORMATION, default_time_grid
-from ..mechanics import check_time_grid
+from ..mechanics.responses import check_time_grid
 from ..synthesis import NORMALIZATIONS, Target, normalized_rms, responses_of
 
 from typing import TYPE_CHECKING

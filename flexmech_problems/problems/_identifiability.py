@@ -19,6 +19,13 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from typing import Any
+
+    import numpy.typing as npt
+
 __all__ = [
     "Identifiability",
     "scaling_groups",
@@ -309,7 +316,7 @@ def undetermined_text(problem, x):
     return lines
 
 
-def undetermined_summary(problem, x=None):
+def undetermined_summary(problem: Any, x: npt.ArrayLike | None = None) -> dict[str, Any] | None:
     """JSON-ready ``{"groups": [...], "design": "target", "ranges": {name: [low, high]}}``: what the
     target fixes and the range (paper units) of each variable it leaves free among the designs
     equivalent to ``x`` (default: the target's design) inside the bounds; ``None`` when there is

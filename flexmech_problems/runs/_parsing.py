@@ -13,6 +13,11 @@ import re
 
 from ..algorithms import canonical_algorithm
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
 __all__ = ["ALGORITHMS_MULTI", "ALGORITHMS_SINGLE", "InputError", "parse_choices"]
 
 
@@ -218,7 +223,7 @@ def _bool(value, what):
     return value
 
 
-def parse_choices(value, allowed, what, allow_empty=False):
+def parse_choices(value: str | Sequence[str], allowed: Sequence[str], what: str, allow_empty: bool = False) -> list[str]:
     """The distinct choices among ``allowed`` in ``value`` (a list or ``"a,b"``), lower case, in
     the order given; ``InputError`` names ``what`` and the allowed choices. With ``allow_empty``,
     ``""`` or ``"none"`` gives ``[]``."""
