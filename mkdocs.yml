@@ -95,7 +95,7 @@ nav:
       - Problems: api/problems.md
       - Algorithms: api/algorithms.md
       - Optuna integration: api/optuna.md
-      - Campaigns and paper rows: api/studies.md
+      - Campaigns and paper rows: api/campaigns.md
       - Command line API: api/cli.md
       - Plotting: api/plotting.md
       - Paper data: api/data.md

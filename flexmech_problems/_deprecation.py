@@ -40,7 +40,7 @@ import sys
 import warnings
 from dataclasses import dataclass
 
-__all__ = ["DEPRECATIONS", "Deprecation", "deprecated_alias", "removal_version", "renamed_attributes"]
+__all__ = ["DEPRECATIONS", "Deprecation", "deprecated_alias", "removal_version", "renamed_attributes", "renamed_module"]
 
 _VERSION = re.compile(r"^(\d+)\.(\d+)\.(\d+)$")
 
@@ -183,3 +183,62 @@ def deprecated_alias(func, *, old_name, since, module=None):
     alias.__doc__ = f"Deprecated alias of :func:`{func.__name__}` (removed in {dep.removed_in}).\n\n" + (
         func.__doc__ or "")
     return alias
+
+
+class _ModuleAlias:
+    """Import hook serving ``old.sub`` as the already-imported module ``new.sub`` (one object,
+    so classes and isinstance checks are shared); ``get_code`` lets ``python -m old.sub`` run."""
+
+    def __init__(self, old, new):
+        self.old, self.new = old, new
+
+    def _target(self, fullname):
+        return self.new + fullname[len(self.old):]
+
+    def find_spec(self, fullname, path=None, target=None):
+        if not fullname.startswith(self.old + "."):
+            return None
+        import importlib.util
+
+        real = importlib.util.find_spec(self._target(fullname))
+        if real is None:
+            return None
+        return importlib.util.spec_from_loader(fullname, self, origin=real.origin)
+
+    def create_module(self, spec):
+        import importlib
+
+        return importlib.import_module(self._target(spec.name))
+
+    def exec_module(self, module):
+        pass  # the module ran already, under its new name
+
+    def get_code(self, fullname):
+        import importlib.util
+
+        return importlib.util.find_spec(self._target(fullname)).loader.get_code(self._target(fullname))
+
+
+def renamed_module(old, new, *, since):
+    """Keep the package ``old`` importable after its move to ``new``, for one release.
+
+    Call it from the old package's ``__init__.py``: importing ``old`` warns (``DeprecationWarning``
+    naming ``new`` and the removal release), and every submodule ``old.x`` is the module
+    ``new.x`` itself. Give the old package a module ``__getattr__`` that forwards to ``new`` for
+    its names. Returns the :class:`Deprecation` record.
+
+    Examples
+    --------
+    In ``flexmech_problems/studies/__init__.py``, after moving the campaign code to
+    ``flexmech_problems.campaigns``::
+
+        renamed_module(__name__, "flexmech_problems.campaigns", since="0.2.0")
+    """
+    parent, _, old_name = old.rpartition(".")
+    new_parent, _, new_name = new.rpartition(".")
+    dep = _record(parent or old, old_name, new_name if new_parent == parent else new, since)
+    if not any(isinstance(f, _ModuleAlias) and f.old == old for f in sys.meta_path):
+        # last, so that the old package's own files (its __init__, __main__) are found first
+        sys.meta_path.append(_ModuleAlias(old, new))
+    warnings.warn(dep.message(), DeprecationWarning, stacklevel=3)
+    return dep

@@ -28,7 +28,7 @@ PUBLIC_MODULES = [
     "flexmech_problems.runs",
     "flexmech_problems.plotting",
     "flexmech_problems.gui",
-    "flexmech_problems.studies",
+    "flexmech_problems.campaigns",
     "flexmech_problems.cli",
     "flexmech_problems.data",
 ]
@@ -135,4 +135,5 @@ def test_the_package_ships_py_typed_and_the_listed_modules_are_all_with_an_all()
             continue
         found.add(".".join(rel.parts))
     found.add("flexmech_problems.integrations.optuna")  # a module, the optuna bridge's facade
-    assert found - {"flexmech_problems.integrations"} == set(PUBLIC_MODULES)
+    # flexmech_problems.studies: the deprecated old name of campaigns (a forwarding shim)
+    assert found - {"flexmech_problems.integrations", "flexmech_problems.studies"} == set(PUBLIC_MODULES)

@@ -327,7 +327,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     with sigterm_as_interrupt():  # SIGTERM unwinds like Ctrl-C: no temporary left behind
         if argv and argv[0] == "campaign":
-            from ..studies import campaign_main
+            from ..campaigns import campaign_main
 
             return campaign_main(argv[1:])
         parser = build_parser()

@@ -1,44 +1,23 @@
-"""Studies: re-evaluation of the paper's reported designs, and campaigns (issue 7).
+"""Deprecated name of :mod:`flexmech_problems.campaigns` (renamed in 0.2.0, removed in 0.3.0).
 
-* :mod:`.paper_rows` -- our errors of the designs printed in Tables AII-AV;
-* :class:`Campaign` -- problems x algorithms x seeds at per-algorithm budgets, run serially, on
-  local processes or on a Dask cluster into a :class:`ResultStore` (SQLite), with statistics
-  (:mod:`.stats`), figures (:mod:`.figures`) and a markdown report (:func:`write_report`);
-* :func:`campaign_main` -- the ``flexmech campaign`` / ``python -m flexmech_problems.studies``
-  command line.
-
-Names are imported lazily, so ``python -m flexmech_problems.studies.paper_rows`` runs clean.
+The campaign package was called ``flexmech_problems.studies``, like the repository's top-level
+``studies/`` folder (campaign configurations, reports, notebooks). Importing it still works for
+one release and warns: ``flexmech_problems.studies.X`` is the module
+``flexmech_problems.campaigns.X`` and every name is that package's.
 """
 
-_LAZY = {
-    "PAPER_ROW_TABLES": "paper_rows",
-    "paper_row_errors": "paper_rows",
-    "Campaign": "campaign",
-    "CampaignConfigError": "campaign",
-    "CampaignExistsError": "campaign",
-    "CampaignResult": "campaign",
-    "machine_info": "campaign",
-    "PRESETS": "presets",
-    "ResultStore": "store",
-    "RunSpec": "runner",
-    "BestSoFar": "runner",
-    "run_one": "runner",
-    "campaign_statistics": "stats",
-    "holm": "stats",
-    "write_report": "report",
-    "campaign_main": "cli",
-}
+from .._deprecation import renamed_module
 
-__all__ = sorted(_LAZY)
+renamed_module(__name__, "flexmech_problems.campaigns", since="0.2.0")
+
+from .. import campaigns as _campaigns  # noqa: E402  (after the warning)
+
+__all__ = list(_campaigns.__all__)
 
 
 def __getattr__(name):
-    if name in _LAZY:
-        from importlib import import_module
-
-        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(_campaigns, name)
 
 
 def __dir__():
-    return sorted(list(globals()) + __all__)
+    return sorted(__all__)

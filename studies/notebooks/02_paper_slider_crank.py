@@ -48,8 +48,8 @@ from pymoo.optimize import minimize
 import flexmech_problems as fm
 from flexmech_problems.data import paper_tables
 from flexmech_problems.plotting import algorithm_color, response_figure
-from flexmech_problems.studies import BestSoFar
-from flexmech_problems.studies.paper_rows import paper_row_errors
+from flexmech_problems.campaigns import BestSoFar
+from flexmech_problems.campaigns.paper_rows import paper_row_errors
 from flexmech_problems.synthesis import SLIDER_CRANK_RESPONSES
 
 
@@ -164,7 +164,7 @@ show(fig, "02_error_evolution")
 #
 # For each algorithm: our best error in this run; the paper's error of its chosen run and its
 # mean over 100 runs (μ, Tables AII-AIV, population 50 × 250 generations); and our error of the
-# design the paper prints for that algorithm (`flexmech_problems.studies.paper_rows`, the
+# design the paper prints for that algorithm (`flexmech_problems.campaigns.paper_rows`, the
 # comparison of `docs/paper_agreement.md`). With the small default budget most of our errors
 # are larger than the paper's; `FLEXMECH_FULL=1` runs the paper's budget. What we conclude about
 # the tables (some printed designs do not give the printed errors) is in

@@ -46,8 +46,8 @@ import flexmech_problems as fm
 from flexmech_problems.data import paper_tables
 from flexmech_problems.mechanics import four_bar_assembly
 from flexmech_problems.plotting import algorithm_color
-from flexmech_problems.studies import BestSoFar
-from flexmech_problems.studies.paper_rows import paper_row_errors
+from flexmech_problems.campaigns import BestSoFar
+from flexmech_problems.campaigns.paper_rows import paper_row_errors
 
 
 def show(fig, name):
@@ -163,7 +163,7 @@ show(fig, "03_error_evolution")
 # ## Beside the paper's Table AV
 #
 # The paper's error of its chosen run and our error of the design it prints for each algorithm
-# (`flexmech_problems.studies.paper_rows`, `docs/paper_agreement.md`). Only the SA row is
+# (`flexmech_problems.campaigns.paper_rows`, `docs/paper_agreement.md`). Only the SA row is
 # reproduced; the other printed designs give *smaller* errors than the table reports
 # (`docs/differences.md`), so the table's ranking of the algorithms is not supported by its own
 # designs.

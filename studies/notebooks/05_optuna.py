@@ -51,7 +51,7 @@ import flexmech_problems as fm
 from flexmech_problems.integrations.optuna import (create_problem_study, is_feasible, make_objective, make_sampler,
                                                    optimize_batched, trial_constraints)
 from flexmech_problems.plotting import algorithm_color
-from flexmech_problems.studies import BestSoFar
+from flexmech_problems.campaigns import BestSoFar
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 HAS_TORCH = importlib.util.find_spec("torch") is not None

@@ -27,7 +27,7 @@ LAYERS = {
     "integrations": {"mechanics", "synthesis", "problems", "algorithms"},
     "plotting": {"mechanics", "synthesis"},
     "runs": {"mechanics", "synthesis", "problems", "algorithms", "plotting"},
-    "studies": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs"},
+    "studies": {"campaigns"},  # the deprecated old name of campaigns: a forwarding shim
     "campaigns": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs"},
     "gui": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs"},
     "cli": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs", "studies", "campaigns", "gui"},

@@ -55,13 +55,13 @@ def test_simulate_and_synthesis_figures_carry_the_rigid_reference(sim_run, synth
 
 def test_histogram_fit_is_not_drawn_below_zero(tmp_path):
     pytest.importorskip("scipy")
-    from flexmech_problems.studies.figures import histogram_figure
+    from flexmech_problems.campaigns.figures import histogram_figure
 
     values = [1e-4, 2e-4, 3e-4, 5e-3, 6e-3]  # mu - 3 sigma < 0
     mu, sigma = float(np.mean(values)), float(np.std(values))
     cells = {"DE": {"n": 5, "values": values, "mu": mu, "sigma": sigma}}
     captured = {}
-    import flexmech_problems.studies.figures as figures
+    import flexmech_problems.campaigns.figures as figures
 
     real = figures._figure
 

@@ -51,7 +51,7 @@ def test_unwritable_out_is_refused_before_any_work(tmp_path, monkeypatch, comman
 @pytest.mark.parametrize("flag", ["--report", "--out", "--store"])
 @pytest.mark.parametrize("where", ["/proc/flexmech-x", f"{AFILE}/sub"], ids=["proc", "below a file"])
 def test_unwritable_campaign_outputs_are_refused_before_any_run(tmp_path, monkeypatch, flag, where):
-    from flexmech_problems.studies import campaign
+    from flexmech_problems.campaigns import campaign
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / AFILE).write_text("a file\n")

@@ -5,11 +5,11 @@ import subprocess
 import sys
 import time
 
-from flexmech_problems.studies import Campaign, ResultStore, campaign_main
+from flexmech_problems.campaigns import Campaign, ResultStore, campaign_main
 
 from .conftest import best_by_key, summary_table, write_tiny_toml
 
-CLI = [sys.executable, "-m", "flexmech_problems.studies"]
+CLI = [sys.executable, "-m", "flexmech_problems.campaigns"]
 
 
 def _done(path):

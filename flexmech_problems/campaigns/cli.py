@@ -1,4 +1,4 @@
-"""``flexmech campaign CONFIG.toml`` / ``python -m flexmech_problems.studies CONFIG.toml``."""
+"""``flexmech campaign CONFIG.toml`` / ``python -m flexmech_problems.campaigns CONFIG.toml``."""
 
 from __future__ import annotations
 

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from flexmech_problems.studies import Campaign, CampaignConfigError
-from flexmech_problems.studies.runner import RunSpec, budget_hash
+from flexmech_problems.campaigns import Campaign, CampaignConfigError
+from flexmech_problems.campaigns.runner import RunSpec, budget_hash
 
 from .conftest import tiny
 

@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from flexmech_problems.studies import ResultStore
+from flexmech_problems.campaigns import ResultStore
 
 from .conftest import best_by_key, summary_table
 

@@ -1,6 +1,6 @@
 """Re-evaluate the designs the paper reports (Tables AII-AV) with our problems.
 
-``python -m flexmech_problems.studies.paper_rows`` prints the comparison table that
+``python -m flexmech_problems.campaigns.paper_rows`` prints the comparison table that
 ``docs/paper_agreement.md`` quotes.
 """
 

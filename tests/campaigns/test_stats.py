@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import stats as st
 
-from flexmech_problems.studies.stats import (
+from flexmech_problems.campaigns.stats import (
     campaign_statistics,
     evaluations_to_reach,
     friedman,

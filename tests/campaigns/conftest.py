@@ -45,7 +45,7 @@ def write_tiny_toml(path, name="tiny", seeds=4):
 
 def best_by_key(store_path, campaign):
     """``{(problem, algorithm, seed): (best_f, errors, design, history)}`` of the done runs."""
-    from flexmech_problems.studies import ResultStore
+    from flexmech_problems.campaigns import ResultStore
 
     with ResultStore(store_path) as st:
         return {(r["problem"], r["algorithm"], r["seed"]): (r["best_f"], r["best_errors"], r["best_x"], r["history"])
@@ -62,7 +62,7 @@ def summary_table(campaign, store_path):
 @pytest.fixture(scope="session")
 def reference(tmp_path_factory):
     """The tiny campaign run serially, uninterrupted: (Campaign, store path)."""
-    from flexmech_problems.studies import Campaign
+    from flexmech_problems.campaigns import Campaign
 
     path = tmp_path_factory.mktemp("reference") / "reference.db"
     campaign = Campaign.from_dict(tiny())

@@ -7,8 +7,8 @@ import sqlite3
 
 import pytest
 
-from flexmech_problems.studies import ResultStore, campaign_main
-from flexmech_problems.studies.store import StoreError
+from flexmech_problems.campaigns import ResultStore, campaign_main
+from flexmech_problems.campaigns.store import StoreError
 
 from .conftest import write_tiny_toml
 

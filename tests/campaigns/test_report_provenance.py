@@ -2,8 +2,8 @@
 
 from flexmech_problems import __version__
 from flexmech_problems._citation import paper_reference
-from flexmech_problems.studies.runner import package_versions
-from flexmech_problems.studies.store import ResultStore
+from flexmech_problems.campaigns.runner import package_versions
+from flexmech_problems.campaigns.store import ResultStore
 
 
 def test_campaign_report_names_version_and_paper(tmp_path, reference):

@@ -158,7 +158,7 @@ class ReportContext:
     """What every section of a campaign report reads: the campaign, its runs and statistics.
 
     ``records``: the store's finished runs of this campaign's cells; ``stats``: their
-    :func:`~flexmech_problems.studies.stats.campaign_statistics`; ``cfg``: ``campaign.to_dict()``;
+    :func:`~flexmech_problems.campaigns.stats.campaign_statistics`; ``cfg``: ``campaign.to_dict()``;
     ``fig_dir``: where figures go (None: no figures).
     """
 
@@ -247,7 +247,6 @@ def _statistics_section(ctx: ReportContext) -> list[str]:
 
 def _problem_section(ctx: ReportContext, p: str) -> list[str]:
     campaign, stats, opts, records, fig_dir = ctx.campaign, ctx.stats, ctx.opts, ctx.records, ctx.fig_dir
-    figures = fig_dir is not None
     q = opts["qualitative"]
     succ = opts["success_threshold"]
     L: list[str] = []
@@ -299,7 +298,7 @@ def _problem_section(ctx: ReportContext, p: str) -> list[str]:
         L += [_table(["a", "b", "seeds", "median(a - b)", "p", "p (Holm)", "better"],
                      [[r["a"], r["b"], r["n"], _g(r["median_diff"]), _g(r["p"]), _g(r["p_holm"]),
                        r["better"] or "no difference"] for r in ps["pairwise"]]), "", "</details>", ""]
-    if figures and ps["cells"]:
+    if fig_dir is not None and ps["cells"]:
         from .figures import convergence_figure, histogram_figure, radar_figure
 
         stem = p.replace("/", "_")
@@ -328,7 +327,7 @@ def _paper_section(ctx: ReportContext) -> list[str]:
     L = ["## Comparison with the paper", ""]
     L += ["The paper's error is the run it chose (nearest the fitted mean), mu and sigma its normal fit over "
           "100 runs, CPU s its MATLAB time per run (Intel i7, 9th gen.); 'paper design, our model' is our error "
-          "of the design the paper prints (`studies.paper_rows`; `docs/differences.md` says which rows our "
+          "of the design the paper prints (`campaigns.paper_rows`; `docs/differences.md` says which rows our "
           "model reproduces). Ours: best and median over our runs, our normal fit, median wall and CPU s per "
           "run.", ""]
     comp = paper_comparison(ctx.stats, ctx.cfg["problem_options"])

@@ -2,7 +2,7 @@
 
 :func:`run_one` is a plain module-level function of a plain dict, so it can be shipped to a
 ``ProcessPoolExecutor`` worker or a Dask worker alike; it returns the run's record (a dict with
-the columns of :class:`~flexmech_problems.studies.store.ResultStore`), never raises, and a failed
+the columns of :class:`~flexmech_problems.campaigns.store.ResultStore`), never raises, and a failed
 run comes back with ``status = "failed"`` and its traceback.
 
 The per-generation history is kept by :class:`~flexmech_problems.algorithms.BestSoFar` (the
@@ -131,7 +131,9 @@ def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
         res, callback = minimize_tracked(problem, algorithm, spec.termination, seed=int(spec.seed))
         record["wall_s"] = time.perf_counter() - w0
         record["cpu_s"] = time.process_time() - c0
-        best = callback.best  # every generation records a best
+        best = callback.best
+        if best is None:  # pragma: no cover - every generation records a best
+            raise RuntimeError("the algorithm finished without evaluating a design")
         f, cv, x, errors = best.f, best.cv, best.x, best.errors
         names = list(getattr(problem, "error_names", ()))
         record.update({

@@ -2,7 +2,7 @@
 
 import pytest
 
-from flexmech_problems.studies import paper_row_errors
+from flexmech_problems.campaigns import paper_row_errors
 
 
 def test_table_AII_velocity_rows_above_rounding_match_within_15_percent():

@@ -499,7 +499,7 @@ class Campaign:
 
     def statistics(self, store: StoreLike) -> dict[str, Any]:
         """Statistics per (problem, algorithm) and the tests between algorithms; see
-        :func:`flexmech_problems.studies.stats.campaign_statistics`."""
+        :func:`flexmech_problems.campaigns.stats.campaign_statistics`."""
         from .stats import campaign_statistics
 
         return campaign_statistics(self.records(store), self.statistics_options,

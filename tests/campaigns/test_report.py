@@ -2,7 +2,7 @@
 
 import json
 
-from flexmech_problems.studies.report import paper_comparison, qualitative_comparison
+from flexmech_problems.campaigns.report import paper_comparison, qualitative_comparison
 
 
 def test_report_has_the_tables_figures_and_every_paper_table(tmp_path, reference):

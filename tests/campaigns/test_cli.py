@@ -1,9 +1,9 @@
-"""``campaign_main`` (the ``flexmech campaign`` subcommand) and ``python -m flexmech_problems.studies``."""
+"""``campaign_main`` (the ``flexmech campaign`` subcommand) and ``python -m flexmech_problems.campaigns``."""
 
 import subprocess
 import sys
 
-from flexmech_problems.studies import ResultStore, campaign_main
+from flexmech_problems.campaigns import ResultStore, campaign_main
 
 from .conftest import best_by_key, write_tiny_toml
 
@@ -42,9 +42,9 @@ def test_dry_run_presets_and_errors(tmp_path, capsys):
 
 def test_python_dash_m_entry_point(tmp_path):
     cfg = write_tiny_toml(tmp_path / "tiny.toml", seeds=1)
-    r = subprocess.run([sys.executable, "-m", "flexmech_problems.studies", str(cfg), "--dry-run"],
+    r = subprocess.run([sys.executable, "-m", "flexmech_problems.campaigns", str(cfg), "--dry-run"],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0 and "6 runs, 6 not done" in r.stdout
-    r = subprocess.run([sys.executable, "-m", "flexmech_problems.studies", "--help"], capture_output=True, text=True,
+    r = subprocess.run([sys.executable, "-m", "flexmech_problems.campaigns", "--help"], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 0 and "--scheduler ADDRESS" in r.stdout and "--resume" in r.stdout

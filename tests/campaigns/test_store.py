@@ -5,7 +5,7 @@ import sqlite3
 
 import pytest
 
-from flexmech_problems.studies import ResultStore
+from flexmech_problems.campaigns import ResultStore
 
 
 def _record(campaign="c", problem="p", algorithm="GA", seed=1, status="done", best_f=0.5, **kw):
