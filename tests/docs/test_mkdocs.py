@@ -50,6 +50,8 @@ def test_every_page_is_in_the_site(site):
 
 def test_api_reference_is_rendered_from_docstrings(site):
     html = (site / "api" / "mechanics.html").read_text()
+    for name in ("ModelOptions", "MechanismSpec", "get_mechanism"):
+        assert f'id="flexmech_problems.mechanics.{name}"' in html, name
     assert 'id="flexmech_problems.mechanics.simulate_slider_crank"' in html
     assert "Parameters" in html  # a numpydoc section, parsed
     for page, names in {
@@ -57,7 +59,7 @@ def test_api_reference_is_rendered_from_docstrings(site):
         "synthesis": ["Target", "normalized_rms"],
         "algorithms": ["get_algorithm", "ICA", "ABC", "ACOR", "SA"],
         "optuna": ["make_objective", "optimize_batched", "create_problem_study"],
-        "studies": ["Campaign", "paper_row_errors"],
+        "campaigns": ["Campaign", "paper_row_errors"],
         "cli": ["main", "run_synthesis"],
     }.items():
         html = (site / "api" / f"{page}.html").read_text()
