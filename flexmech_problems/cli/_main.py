@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from .._signals import Terminated, sigterm_as_interrupt
+from ..mechanics import list_mechanisms
 from ..runs import (
     ALGORITHMS_SINGLE,
     DEFAULT_BUDGET,
@@ -118,7 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="simulate one design and summarise its responses",
                        description="Simulate one design; print its peaks, natural frequencies, buckling ratio and "
                                    "validity; with --out write responses (CSV, JSON) and a figure.")
-    s.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    s.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
     s.add_argument("--design", nargs="+", metavar="VALUE",
                    help="design in paper units: all values in order (slider-crank: l2,l3 mm, rho kg/m^3, E Pa, h,a mm;"
                         " four-bar: l1,l2,l3,l4 mm) or NAME=VALUE pairs (the others keep Table I's); "
@@ -136,7 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
                     f"seconds; the paper's budget is --pop {PAPER_BUDGET[0]} --gens {PAPER_BUDGET[1]}.",
         epilog="example: flexmech synthesize slider-crank --synthesis combined "
                "--algorithms GA,SA,DE,PSO,ICA,ABC,AC --out results")
-    y.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    y.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
     y.add_argument("--synthesis", metavar="RESPONSE",
                    help="slider-crank: velocity, acceleration, displacement, combined (Eqs. 26-29); four-bar: "
                         "combined (Eq. 30), crank-path, coupler-path, follower-path, coupler-deflection, "
@@ -153,7 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
                     f"(2-D projections and a 3-D view) and mark the weighted-sum optimum (slider-crank: Eq. 29 "
                     f"weights 0.4/0.3/0.3; four-bar: Eq. 30, 1 each). Default budget --pop {DEFAULT_BUDGET[0]} "
                     f"--gens {DEFAULT_BUDGET[1]}; the paper's is --pop {PAPER_BUDGET[0]} --gens {PAPER_BUDGET[1]}.")
-    p.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    p.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
     p.add_argument("--algorithm", metavar="NAME", help="NSGA2 (default) or NSGA3")
     p.add_argument("--objectives", metavar="LIST",
                    help="comma-separated error terms (default: all of the mechanism's: slider-crank displacement,"
