@@ -88,6 +88,7 @@ nav:
       - Notebooks: notebooks.md
       - How to cite: citing.md
       - Versions and deprecations: releases.md
+      - Architecture: architecture.md
   - API reference:
       - Overview: api/index.md
       - Mechanics: api/mechanics.md
@@ -95,7 +96,7 @@ nav:
       - Problems: api/problems.md
       - Algorithms: api/algorithms.md
       - Optuna integration: api/optuna.md
-      - Campaigns and paper rows: api/studies.md
+      - Campaigns and paper rows: api/campaigns.md
       - Command line API: api/cli.md
       - Plotting: api/plotting.md
       - Paper data: api/data.md

@@ -41,7 +41,8 @@ from ._ica import (
     normalized_power,
     revolve,
 )
-from ._registry import ALGORITHM_NAMES, get_algorithm, list_algorithms
+from ._registry import ALGORITHM_NAMES, ALIASES, canonical_algorithm, get_algorithm, list_algorithms
+from ._tracking import Best, BestSoFar, best_index, minimize_tracked
 from ._sa import (
     SA,
     corana_step_update,
@@ -60,6 +61,12 @@ __all__ = [
     "SingleObjectiveMetaheuristic",
     # factory
     "ALGORITHM_NAMES",
+    "ALIASES",
+    "Best",
+    "BestSoFar",
+    "best_index",
+    "minimize_tracked",
+    "canonical_algorithm",
     "get_algorithm",
     "list_algorithms",
     # shared helpers

@@ -7,7 +7,8 @@ import sys
 from pathlib import Path
 
 from .._signals import Terminated, sigterm_as_interrupt
-from ..runs._config import (
+from ..mechanics import list_mechanisms
+from ..runs import (
     ALGORITHMS_SINGLE,
     DEFAULT_BUDGET,
     DEFAULT_MODEL,
@@ -15,13 +16,20 @@ from ..runs._config import (
     PAPER_BUDGET,
     REPORT_FORMATS,
     InputError,
-    _choice_list,
+    format_header,
+    format_summary,
+    load_results,
     make_config,
+    make_report,
+    parse_choices,
+    plan_output,
+    run_pareto,
+    run_synthesis,
+    simulate_design,
+    target_warnings,
+    write_results,
 )
-from ..runs._outdir import plan_output
 from ._progress import ProgressBar
-from ..runs._report import format_header, format_summary, load_results, make_report
-from ..runs._runs import run_pareto, run_synthesis, simulate_design, target_warnings, write_results
 
 from typing import TYPE_CHECKING
 
@@ -111,7 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="simulate one design and summarise its responses",
                        description="Simulate one design; print its peaks, natural frequencies, buckling ratio and "
                                    "validity; with --out write responses (CSV, JSON) and a figure.")
-    s.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    s.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
     s.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
                    help="a linkage of your own, described in a TOML file (docs/linkages.md), instead of MECHANISM")
     s.add_argument("--design", nargs="+", metavar="VALUE",
@@ -131,7 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
                     f"seconds; the paper's budget is --pop {PAPER_BUDGET[0]} --gens {PAPER_BUDGET[1]}.",
         epilog="example: flexmech synthesize slider-crank --synthesis combined "
                "--algorithms GA,SA,DE,PSO,ICA,ABC,AC --out results")
-    y.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    y.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
     y.add_argument("--synthesis", metavar="RESPONSE",
                    help="slider-crank: velocity, acceleration, displacement, combined (Eqs. 26-29); four-bar: "
                         "combined (Eq. 30), crank-path, coupler-path, follower-path, coupler-deflection, "
@@ -148,7 +156,7 @@ def build_parser() -> argparse.ArgumentParser:
                     f"(2-D projections and a 3-D view) and mark the weighted-sum optimum (slider-crank: Eq. 29 "
                     f"weights 0.4/0.3/0.3; four-bar: Eq. 30, 1 each). Default budget --pop {DEFAULT_BUDGET[0]} "
                     f"--gens {DEFAULT_BUDGET[1]}; the paper's is --pop {PAPER_BUDGET[0]} --gens {PAPER_BUDGET[1]}.")
-    p.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    p.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
     p.add_argument("--algorithm", metavar="NAME", help="NSGA2 (default) or NSGA3")
     p.add_argument("--objectives", metavar="LIST",
                    help="comma-separated error terms (default: all of the mechanism's: slider-crank displacement,"
@@ -270,8 +278,8 @@ def _run_and_write(command, args, runner):
 
 
 def _cmd_report(args):
-    formats = _choice_list(args.formats, FIGURE_FORMATS, "--format") if args.formats else None
-    report = _choice_list(args.report, REPORT_FORMATS, "--report", allow_empty=True)
+    formats = parse_choices(args.formats, FIGURE_FORMATS, "--format") if args.formats else None
+    report = parse_choices(args.report, REPORT_FORMATS, "--report", allow_empty=True)
     bar = None if args.quiet else ProgressBar(sys.stderr)
     try:
         written = make_report(args.directory, formats=formats, report=report, embed=args.embed,
@@ -327,7 +335,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     with sigterm_as_interrupt():  # SIGTERM unwinds like Ctrl-C: no temporary left behind
         if argv and argv[0] == "campaign":
-            from ..studies import campaign_main
+            from ..campaigns import campaign_main
 
             return campaign_main(argv[1:])
         parser = build_parser()

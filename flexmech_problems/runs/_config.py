@@ -1,4 +1,6 @@
-"""Run configurations: defaults, TOML files, flags, and the CADMS-style input checks.
+"""Run configurations: defaults, the mechanism-aware checks, and :func:`make_config`.
+
+Parsing of single values is in ``_parsing.py``, the TOML file format in ``_toml.py``.
 
 A configuration is a plain, JSON-serialisable dict. :func:`make_config` builds a complete and
 checked one from a TOML file and/or settings (flags override the file); every problem it finds
@@ -7,27 +9,32 @@ raises :class:`InputError` with one line saying what is wrong and how to fix it.
 
 from __future__ import annotations
 
-import inspect
-import math
-import numbers
-import re
-import tomllib
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
-from ..data import paper_tables
-from ..mechanics import (
-    FOUR_BAR_UNITS,
-    FOUR_BAR_VARIABLES,
-    SLIDER_CRANK_UNITS,
-    SLIDER_CRANK_VARIABLES,
-    simulate_four_bar,
-    simulate_slider_crank,
-)
-from ..problems import FOUR_BAR_TARGET, PAPER_WEIGHTS, SLIDER_CRANK_TARGET
+from ..mechanics import MECHANISMS, ModelOptions, canonical_mechanism, get_mechanism, list_mechanisms
+from ..problems import paper_model
 from ..synthesis import NORMALIZATIONS, responses_of
+from ._parsing import (
+    ALGORITHMS_MULTI,
+    ALGORITHMS_SINGLE,
+    InputError,
+    _algorithms,
+    _bool,
+    _choice_list,
+    _int,
+    _multi_algorithm,
+    _number,
+    _objectives,
+    _parse_bounds,
+    _positive,
+    _synthesis,
+    _tokens,
+    _weights,
+)
+from ._toml import _INTERNAL_KEYS, CONFIG_KEYS, load_config, to_toml
 
 from typing import TYPE_CHECKING
 
@@ -61,18 +68,7 @@ __all__ = [
 ]
 
 
-class InputError(ValueError):
-    """Bad input. The message is one line: what is wrong and how to fix it."""
-
-
-MECHANISMS = ("slider-crank", "four-bar")
 COMMANDS = ("simulate", "synthesize", "pareto")
-#: the paper's seven techniques, in its order
-ALGORITHMS_SINGLE = ("GA", "SA", "DE", "PSO", "ICA", "ABC", "AC")
-#: multi-objective algorithms that handle the problems' constraints (pymoo's MOEA/D does not)
-ALGORITHMS_MULTI = ("NSGA2", "NSGA3")
-_ALIASES = {"ACOR": "AC", "ACO_R": "AC", "ACO": "AC", "NSGA-II": "NSGA2", "NSGA-III": "NSGA3",
-            "MOEA/D": "MOEAD", "NSGAII": "NSGA2", "NSGAIII": "NSGA3"}
 #: default budget (pop_size, n_gen): all seven algorithms finish in seconds
 DEFAULT_BUDGET = (30, 100)
 #: the paper's budget
@@ -87,78 +83,59 @@ DEFAULT_MODEL = "paper"
 #: model options that have a flag of their own
 MODEL_FLAGS = ("zeta", "n_elements", "slider", "initial_state", "geometric_stiffness", "rotating_frame")
 
-#: every key a configuration (TOML file or settings) may hold, with what it applies to
-CONFIG_KEYS = {
-    "mechanism": "all", "model": "all", "model_options": "all", "out": "all", "force": "all",
-    "formats": "all", "quiet": "all",
-    "design": "simulate",
-    "synthesis": "synthesize", "algorithms": "synthesize",
-    "algorithm": "pareto", "objectives": "pareto", "weighted_de": "pareto",
-    "weights": "synthesize, pareto", "pop": "synthesize, pareto", "gens": "synthesize, pareto",
-    "seed": "synthesize, pareto", "normalization": "synthesize, pareto", "target": "synthesize, pareto",
-    "bounds": "synthesize, pareto", "report": "synthesize, pareto",
-}
-_INTERNAL_KEYS = ("command", "config_file")
-
-
 # -- mechanisms -----------------------------------------------------------------------------
 def mechanism_info(mechanism: str) -> dict:
     """Names, units, Table II/III bounds, the Table I design and the simulator of a mechanism.
 
+    A dict view of its :class:`~flexmech_problems.MechanismSpec` (``spec``), for the workflow.
+
     Parameters
     ----------
-    mechanism : {"slider-crank", "four-bar"}
+    mechanism : str
+        A registered mechanism (:func:`~flexmech_problems.list_mechanisms`) or an alias.
 
     Returns
     -------
     dict
         ``variables``, ``units`` (tuples), ``bounds`` (``{name: (low, high)}``), ``table_I``
         (ndarray, paper units), ``simulate`` (the simulator), ``syntheses`` (accepted
-        ``synthesis`` names), ``responses`` (the response catalogue).
+        ``synthesis`` names), ``responses`` (the response catalogue), ``spec``.
     """
     mechanism = _mechanism(mechanism)
-    tables = paper_tables()
-    if mechanism == "slider-crank":
-        variables, units, simulate = SLIDER_CRANK_VARIABLES, SLIDER_CRANK_UNITS, simulate_slider_crank
-        bounds, design = tables["table_II_bounds_slider_crank"], SLIDER_CRANK_TARGET
-    else:
-        variables, units, simulate = FOUR_BAR_VARIABLES, FOUR_BAR_UNITS, simulate_four_bar
-        bounds, design = tables["table_III_bounds_four_bar"], FOUR_BAR_TARGET
+    spec = get_mechanism(mechanism)
     catalog = responses_of(mechanism)
     return {
         "mechanism": mechanism,
-        "variables": tuple(variables),
-        "units": tuple(units),
-        "bounds": {n: (float(bounds[n][0]), float(bounds[n][1])) for n in variables},
-        "table_I": np.array(design, dtype=float),
-        "simulate": simulate,
+        "variables": spec.variable_names,
+        "units": spec.units,
+        "bounds": spec.bounds,
+        "table_I": spec.reference_design("table_I"),
+        "simulate": spec.simulator,
         "syntheses": tuple(catalog) + ("combined",),
         "responses": catalog,
+        "spec": spec,
     }
 
 
 def _mechanism(value) -> str:
+    names = list_mechanisms()
     if not isinstance(value, str) or not value.strip():
-        raise InputError("no mechanism given: name one of slider-crank, four-bar (e.g. 'flexmech synthesize "
-                         "slider-crank ...' or mechanism = \"slider-crank\" in the config file)")
-    key = value.strip().lower().replace("_", "-").replace(" ", "-")
-    key = {"slidercrank": "slider-crank", "fourbar": "four-bar", "4-bar": "four-bar", "4bar": "four-bar"}.get(key, key)
-    if key not in MECHANISMS:
-        raise InputError(f"unknown mechanism {value!r}: choose slider-crank or four-bar")
-    return key
+        raise InputError(f"no mechanism given: name one of {', '.join(names)} (e.g. 'flexmech synthesize "
+                         f"{names[0]} ...' or mechanism = \"{names[0]}\" in the config file)")
+    try:
+        return canonical_mechanism(value)
+    except ValueError:
+        raise InputError(f"unknown mechanism {value!r}: choose {' or '.join(names)}") from None
 
 
-@lru_cache(maxsize=4)
+@lru_cache(maxsize=8)
 def _model_defaults(mechanism: str) -> tuple:
-    """(simulator keyword defaults, paper preset) of a mechanism."""
-    info = mechanism_info(mechanism)
-    sig = inspect.signature(info["simulate"])
-    defaults = {n: p.default for n, p in sig.parameters.items() if p.kind is p.KEYWORD_ONLY}
+    """(simulator keyword defaults, paper preset) of a mechanism, from its spec and ModelOptions."""
+    spec = get_mechanism(mechanism)
+    options = ModelOptions.defaults()
+    defaults = {**dict(spec.parameters), **{n: options[n] for n in spec.options}}
     # the paper's model, exactly as the problem registry configures it
-    from ..problems import get_problem
-
-    paper = dict(get_problem(f"{mechanism}-combined").model_options)
-    return defaults, paper
+    return defaults, paper_model(mechanism)
 
 
 def model_options_for(mechanism: str, model: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
@@ -178,39 +155,12 @@ def model_options_for(mechanism: str, model: str, overrides: Mapping[str, Any] |
         opts.update(paper)
     for key, value in (overrides or {}).items():
         if key not in defaults:
-            hint = " (the four-bar has no slider)" if key == "slider" else ""
+            hint = f" (the {get_mechanism(mechanism).title} has no slider)" if key == "slider" else ""
             raise InputError(f"unknown model option {key!r} for the {mechanism}{hint}; allowed: {', '.join(defaults)}")
         if key in ("geometric_stiffness", "rotating_frame") and not isinstance(value, bool):
             raise InputError(f"model option {key} must be true or false; got {value!r}")
         opts[key] = value
     return opts
-
-
-# -- parsing helpers ------------------------------------------------------------------------
-def _tokens(value, what):
-    if isinstance(value, str):
-        return [t for t in re.split(r"[,\s]+", value.strip()) if t]
-    if isinstance(value, (list, tuple)):
-        out = []
-        for v in value:
-            out.extend(_tokens(v, what) if isinstance(v, str) else [v])
-        return out
-    raise InputError(f"{what}: expected a list or a comma-separated string; got {value!r}")
-
-
-def _number(value, what):
-    if isinstance(value, bool):
-        raise InputError(f"{what}: {value!r} is not a number")
-    if isinstance(value, numbers.Real):
-        v = float(value)
-    else:
-        try:
-            v = float(str(value).strip())
-        except ValueError:
-            raise InputError(f"{what}: {value!r} is not a number") from None
-    if not math.isfinite(v):
-        raise InputError(f"{what}: {value!r} is not a finite number")
-    return v
 
 
 def parse_design(value: str | Sequence[float] | Mapping[str, float] | None, mechanism: str,
@@ -222,7 +172,8 @@ def parse_design(value: str | Sequence[float] | Mapping[str, float] | None, mech
     value : str, sequence or dict
         ``"50,350,2660,71e9,1.5,24"``, ``[50, 350, ...]``, ``"l2=60,l3=400"`` or
         ``{"l2": 60}``. Named values not given keep the Table I design's.
-    mechanism : {"slider-crank", "four-bar"}
+    mechanism : str
+        A registered mechanism (``"slider-crank"``, ``"four-bar"``, ...).
     what : str
         Name of the input in error messages.
 
@@ -267,47 +218,13 @@ def parse_design(value: str | Sequence[float] | Mapping[str, float] | None, mech
     return design
 
 
-def _positive(v, what, unit):
-    if v <= 0:
-        raise InputError(f"{what} = {v:g} {unit}: must be > 0")
-    return v
-
-
-def _parse_bounds(value, source):
-    """``{name: (low, high)}`` from a dict, ``NAME=LO:HI`` strings or a list of them."""
-    out = {}
-    if value is None:
-        return out
-    if isinstance(value, dict):
-        items = list(value.items())
-    else:
-        items = []
-        for tok in _tokens(value, source):
-            if not isinstance(tok, str) or "=" not in tok:
-                raise InputError(f"{source} {tok!r}: write NAME=LOW:HIGH, e.g. l2=20:80")
-            name, rng = tok.split("=", 1)
-            items.append((name, rng))
-    for name, rng in items:
-        name = str(name).strip()
-        where = f"{source} {name}"
-        if isinstance(rng, str):
-            parts = rng.split(":")
-            if len(parts) != 2:
-                raise InputError(f"{where}={rng}: write NAME=LOW:HIGH with a colon, e.g. {name}=20:80")
-        elif isinstance(rng, (list, tuple)) and len(rng) == 2:
-            parts = list(rng)
-        else:
-            raise InputError(f"{where}: give [low, high] (TOML) or {name}=LOW:HIGH (flag); got {rng!r}")
-        out[name] = (_number(parts[0], f"{where} low bound"), _number(parts[1], f"{where} high bound"))
-    return out
-
-
 def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray, FloatArray]:
     """Merge ``bounds`` into the paper's box and check it the way CADMS did, and better.
 
     Parameters
     ----------
-    mechanism : {"slider-crank", "four-bar"}
+    mechanism : str
+        A registered mechanism (``"slider-crank"``, ``"four-bar"``, ...).
     bounds : dict, optional
         ``{name: (low, high)}`` in paper units (mm, kg/m^3, Pa, mm) replacing Table II/III.
 
@@ -330,7 +247,7 @@ def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray,
     >>> check_box("slider-crank", {"l2": (300, 400), "l3": (200, 300)})  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    flexmech_problems.runs._config.InputError: bounds l2=300:400 mm and l3=200:300 mm: the crank is never ...
+    flexmech_problems.runs.InputError: bounds l2=300:400 mm and l3=200:300 mm: the crank is never ...
     """
     info = mechanism_info(mechanism)
     names, units = info["variables"], info["units"]
@@ -350,271 +267,11 @@ def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray,
         box[name] = (low, high)
     lo = np.array([box[n][0] for n in names])
     hi = np.array([box[n][1] for n in names])
-    if info["mechanism"] == "slider-crank":
-        l2, l3 = box["l2"], box["l3"]
-        if l2[0] >= l3[1]:
-            raise InputError(
-                f"bounds l2={l2[0]:g}:{l2[1]:g} mm and l3={l3[0]:g}:{l3[1]:g} mm: the crank is never shorter than "
-                f"the rod (Eq. 25 needs l2 < l3), so no design in the box can turn fully; make l2's low bound "
-                f"smaller than l3's high bound (e.g. l2={l2[0]:g}:{l2[1]:g} with "
-                f"l3={l3[0]:g}:{max(l3[1], 1.5 * l2[0]):g})")
-    else:
-        _check_four_bar_box(box)
+    try:
+        info["spec"].check_box(box)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
     return lo, hi
-
-
-#: Eq. (31) as margins that must be > 0: (text, coefficients on l1..l4)
-_EQ31 = (
-    ("l2 + l4 < l1 + l3", (1.0, -1.0, 1.0, -1.0)),
-    ("l2 + l3 < l1 + l4", (1.0, -1.0, -1.0, 1.0)),
-    ("l1 + l2 < l3 + l4", (-1.0, -1.0, 1.0, 1.0)),
-)
-
-
-def _check_four_bar_box(box):
-    names = ("l1", "l2", "l3", "l4")
-    lo = np.array([box[n][0] for n in names])
-    hi = np.array([box[n][1] for n in names])
-    tol = 1e-9 * float(hi.sum())
-    for text, coef in _EQ31:
-        c = np.array(coef)
-        corner = np.where(c > 0, hi, lo)  # the box's best corner for this inequality
-        margin = float(c @ corner)
-        if margin <= tol:
-            up = [n for n, k in zip(names, c) if k > 0]
-            down = [n for n, k in zip(names, c) if k < 0]
-            where = ", ".join(f"{n}={v:g}" for n, v in zip(names, corner))
-            raise InputError(
-                f"bounds: no four-bar in the box can turn its crank fully: Eq. (31) needs {text}, which fails even "
-                f"at the box's best corner ({where} mm) by {abs(margin):g} mm; raise the high bound of "
-                f"{' or '.join(up)} or lower the low bound of {' or '.join(down)}")
-    # all three together: maximise the smallest margin over the box (a linear programme)
-    from scipy.optimize import linprog
-
-    A = np.array([list(-np.array(c)) + [1.0] for _, c in _EQ31])  # s - c.l <= 0
-    res = linprog(c=[0, 0, 0, 0, -1.0], A_ub=A, b_ub=np.zeros(3),
-                  bounds=[(a, b) for a, b in zip(lo, hi)] + [(None, None)], method="highs")
-    if res.status == 0 and -res.fun <= tol:
-        x = res.x[:4]
-        margins = [float(np.array(c) @ x) for _, c in _EQ31]
-        worst = int(np.argmin(margins))
-        where = ", ".join(f"{n}={v:.4g}" for n, v in zip(names, x))
-        raise InputError(
-            f"bounds: no four-bar in the box meets the three conditions of Eq. (31) together (each holds somewhere, "
-            f"never all at once): the best compromise ({where} mm) still misses {_EQ31[worst][0]} by "
-            f"{abs(margins[worst]):.4g} mm; the crank l2 must stay shorter than the other links, so lower l2's bounds "
-            f"or raise those of l1, l3 and l4")
-
-
-# -- lists of names -------------------------------------------------------------------------
-def _algorithm_name(name, what):
-    key = str(name).strip().upper()
-    key = _ALIASES.get(key, key)
-    known = ALGORITHMS_SINGLE + ALGORITHMS_MULTI + ("MOEAD",)
-    if key not in known:
-        raise InputError(f"{what}: unknown algorithm {name!r}; choose among {', '.join(ALGORITHMS_SINGLE)} "
-                         f"(single-objective) or {', '.join(ALGORITHMS_MULTI)} (flexmech pareto)")
-    return key
-
-
-def _algorithms(value):
-    toks = _tokens(value, "--algorithms")
-    if len(toks) == 1 and str(toks[0]).strip().lower() == "all":
-        return list(ALGORITHMS_SINGLE)
-    if not toks:
-        raise InputError(f"--algorithms: give at least one of {', '.join(ALGORITHMS_SINGLE)} (or all)")
-    out = []
-    for t in toks:
-        key = _algorithm_name(t, "--algorithms")
-        if key not in ALGORITHMS_SINGLE:
-            raise InputError(f"--algorithms: {key} is a multi-objective algorithm; run it with 'flexmech pareto "
-                             f"MECHANISM --algorithm {key}', or choose among {', '.join(ALGORITHMS_SINGLE)}")
-        if key in out:
-            raise InputError(f"--algorithms: {key} is listed twice; list each algorithm once")
-        out.append(key)
-    return out
-
-
-def _multi_algorithm(value):
-    key = _algorithm_name(value, "--algorithm")
-    if key == "MOEAD":
-        raise InputError("--algorithm MOEAD: pymoo's MOEA/D cannot handle the problems' constraints; "
-                         "use NSGA2 or NSGA3")
-    if key not in ALGORITHMS_MULTI:
-        raise InputError(f"--algorithm {key}: pareto needs a multi-objective algorithm (NSGA2 or NSGA3); to add "
-                         f"DE on the weighted sum, pass --weighted-de")
-    return key
-
-
-def _synthesis(value, info):
-    key = str(value).strip().lower().replace("-", "_")
-    if key not in info["syntheses"]:
-        shown = ", ".join(s.replace("_", "-") for s in info["syntheses"])
-        raise InputError(f"--synthesis: unknown synthesis response {value!r} for the {info['mechanism']}; "
-                         f"choose one of {shown}")
-    return key
-
-
-def _objectives(value, info):
-    names = tuple(info["responses"])
-    if value is None:
-        return list(names)
-    out = []
-    for t in _tokens(value, "--objectives"):
-        key = str(t).strip().lower().replace("-", "_")
-        if key not in names:
-            shown = ", ".join(n.replace("_", "-") for n in names)
-            raise InputError(f"--objectives: unknown response {t!r} for the {info['mechanism']}; choose among {shown}")
-        if key in out:
-            raise InputError(f"--objectives: {key} is listed twice; list each response once")
-        out.append(key)
-    if len(out) < 2:
-        raise InputError(f"--objectives: a front needs at least two responses; got {', '.join(out) or 'none'}")
-    return out
-
-
-def _weights(value, names, what="--weights"):
-    """``{name: w}`` over ``names`` from a dict, ``"a=0.4,b=0.3"`` or values in ``names`` order."""
-    if isinstance(value, dict):
-        pairs = list(value.items())
-    else:
-        toks = _tokens(value, what)
-        if toks and all(isinstance(t, str) and "=" in t for t in toks):
-            pairs = [tuple(t.split("=", 1)) for t in toks]
-        else:
-            if len(toks) != len(names):
-                raise InputError(f"{what}: expected {len(names)} values for {', '.join(names)} or NAME=VALUE pairs; "
-                                 f"got {len(toks)}")
-            pairs = list(zip(names, toks))
-    w = {}
-    for name, v in pairs:
-        key = str(name).strip().lower().replace("-", "_")
-        if key not in names:
-            raise InputError(f"{what}: unknown response {name!r}; the weights apply to {', '.join(names)}")
-        x = _number(v, f"{what} {key}")
-        if x < 0:
-            raise InputError(f"{what} {key}={x:g}: weights must be >= 0")
-        w[key] = x
-    if sum(w.values()) <= 0:
-        raise InputError(f"{what}: at least one weight must be > 0")
-    return {n: w[n] for n in names if n in w}
-
-
-def _choice_list(value, allowed, what, allow_empty=False):
-    toks = [str(t).strip().lower() for t in _tokens(value, what)]
-    if allow_empty and (not toks or toks == ["none"]):
-        return []
-    out = []
-    for t in toks:
-        if t not in allowed:
-            raise InputError(f"{what}: unknown format {t!r}; choose among {', '.join(allowed)}")
-        if t not in out:
-            out.append(t)
-    if not out:
-        raise InputError(f"{what}: give at least one of {', '.join(allowed)}")
-    return out
-
-
-def _int(value, what, minimum):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        try:
-            value = int(str(value).strip())
-        except ValueError:
-            raise InputError(f"{what}: {value!r} is not a whole number") from None
-    if value < minimum:
-        raise InputError(f"{what} = {value}: must be >= {minimum}")
-    return int(value)
-
-
-def _bool(value, what):
-    if not isinstance(value, bool):
-        raise InputError(f"{what} must be true or false; got {value!r}")
-    return value
-
-
-# -- TOML -----------------------------------------------------------------------------------
-def load_config(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read a TOML configuration file.
-
-    Parameters
-    ----------
-    path : str or Path
-        A TOML file whose keys are those of :data:`CONFIG_KEYS` (the flags' long names with
-        underscores; tables ``[model_options]``, ``[target]``, ``[bounds]``, ``[weights]``).
-        A relative ``target.file`` is taken relative to the file's folder.
-
-    Returns
-    -------
-    dict
-        The settings, with ``config_file`` set to the file's absolute path.
-
-    Raises
-    ------
-    InputError
-        If the file cannot be read, is not valid TOML, or holds an unknown key.
-    """
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise InputError(f"--config {path}: cannot read the file ({exc.strerror}); "
-                         f"give the path of a TOML file") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"--config {path}: not valid TOML: {exc}") from None
-    for key in data:
-        if key not in CONFIG_KEYS:
-            raise InputError(f"--config {path}: unknown key {key!r}; allowed keys: {', '.join(CONFIG_KEYS)}")
-    for key in ("model_options", "target", "bounds"):
-        if key in data and not isinstance(data[key], dict):
-            raise InputError(f"--config {path}: {key} must be a table ([{key}]); got {data[key]!r}")
-    target = data.get("target")
-    if target:
-        bad = [k for k in target if k not in ("file", "design")]
-        if bad:
-            raise InputError(f"--config {path}: unknown key {bad[0]!r} in [target]; "
-                             f"use file = \"...\" or design = [...]")
-        if target.get("file"):
-            f = Path(str(target["file"])).expanduser()
-            target["file"] = str(f if f.is_absolute() else (path.parent / f).resolve())
-    data["config_file"] = str(path.resolve())
-    return data
-
-
-def to_toml(config: dict) -> str:
-    """A configuration as a TOML document :func:`load_config` reads back (``force`` omitted)."""
-    lines = [f"# flexmech {config.get('command', '')} configuration; rerun with",
-             f"#   flexmech {config.get('command', 'synthesize')} --config config.toml --out NEW_DIR", ""]
-    tables = []
-    for key, value in config.items():
-        if key in _INTERNAL_KEYS or key == "force" or value is None:
-            continue
-        if isinstance(value, dict):
-            tables.append((key, value))
-        else:
-            lines.append(f"{key} = {_toml_value(value)}")
-    for key, table in tables:
-        items = {k: v for k, v in table.items() if v is not None}
-        if not items and key != "model_options":
-            continue
-        lines += ["", f"[{key}]"]
-        lines += [f"{k} = {_toml_value(v)}" for k, v in items.items()]
-    return "\n".join(lines) + "\n"
-
-
-def _toml_value(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, numbers.Integral):
-        return str(int(v))
-    if isinstance(v, numbers.Real):
-        return repr(float(v))
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    raise TypeError(f"cannot write {v!r} to TOML")
 
 
 # -- the configuration ----------------------------------------------------------------------
@@ -698,7 +355,7 @@ def make_config(command: str, settings: Mapping[str, Any] | None = None, *,
             if merged.get("weights") is not None:
                 cfg["weights"] = _weights(merged["weights"], names)
             else:
-                base = PAPER_WEIGHTS if mech == "slider-crank" else {n: 1.0 for n in names}
+                base = info["spec"].weights  # the combined synthesis's (Eq. 29 or Eq. 30)
                 cfg["weights"] = {n: float(base[n]) for n in names}
             cfg["weighted_de"] = _bool(merged.get("weighted_de", False), "--weighted-de")
         cfg["pop"] = _int(merged.get("pop", DEFAULT_BUDGET[0]), "--pop", 4)
@@ -729,10 +386,9 @@ def make_config(command: str, settings: Mapping[str, Any] | None = None, *,
 
 
 def _weight_names(mechanism, names):
-    # the slider-crank's Eq. (29) order is displacement, velocity, acceleration
-    if mechanism == "slider-crank":
-        return tuple(n for n in PAPER_WEIGHTS if n in names)
-    return tuple(names)
+    # in the order of the mechanism's combined synthesis (the slider-crank's Eq. 29: displacement,
+    # velocity, acceleration)
+    return tuple(n for n in get_mechanism(mechanism).weights if n in names)
 
 
 def _target(value, mechanism):

@@ -9,32 +9,27 @@ atomically.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import platform
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
-from importlib import metadata
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from pymoo.core.callback import Callback
-from pymoo.optimize import minimize
 
-from ..algorithms import get_algorithm
-from ..mechanics import four_bar_assembly
+from .._provenance import RUN_PACKAGES, package_versions
+from ..algorithms import BestSoFar, get_algorithm, minimize_tracked
 from ..plotting import algorithm_color
 from ..problems import get_problem
-from ..problems._identifiability import undetermined_summary
+from ..problems import undetermined_summary
 from ..synthesis import Target, responses_of
-from ..synthesis.target import CSV_COLUMN
-from ..synthesis.target import write_series_csv as _write_series_csv
 from ._config import InputError, make_config, mechanism_info, to_toml
 from ._outdir import RESULTS_FILE, OutputTakenError, atomic_directory, plan_output
 from ._schema import SCHEMA_ID
+from ._series import read_series_csv, series_unit, write_series_csv
 
 from typing import TYPE_CHECKING
 
@@ -43,9 +38,6 @@ if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
     from typing import Any
 
-    import numpy.typing as npt
-
-    from .._typing import FloatArray
 
 __all__ = [
     "MATCH_TOLERANCE",
@@ -61,7 +53,6 @@ __all__ = [
     "write_series_csv",
 ]
 
-_DEPENDENCIES = ("numpy", "scipy", "numba", "pymoo", "optuna", "matplotlib")
 
 
 @dataclass(frozen=True)
@@ -131,13 +122,7 @@ class RunResults:
 
 # -- small helpers ----------------------------------------------------------------------------
 def _versions() -> dict:
-    out = {"python": platform.python_version()}
-    for name in _DEPENDENCIES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:  # pragma: no cover - all are dependencies
-            out[name] = "not installed"
-    return out
+    return {"python": platform.python_version(), **package_versions(RUN_PACKAGES, missing="not installed")}
 
 
 def _header(kind, mechanism, config) -> dict:
@@ -193,62 +178,6 @@ def _weighted(F, names, weights):
     for name, w in weights.items():
         acc = acc + w * F[:, names.index(name)]
     return acc
-
-
-def series_unit(key: str) -> str:
-    """SI unit of an engine response by its name (``"slider_velocity"`` -> ``"m/s"``)."""
-    if key.endswith("_force"):
-        return "N"
-    if key.endswith("_angle"):
-        return "rad"
-    if key.endswith("_velocity"):
-        return "m/s"
-    if key.endswith("_acceleration"):
-        return "m/s^2"
-    return "m"
-
-
-# -- CSV of time series -----------------------------------------------------------------------
-def write_series_csv(path: str | os.PathLike[str], t: npt.ArrayLike,
-                     series: Mapping[str, npt.ArrayLike]) -> None:
-    """Write time series as CSV: ``t [s]`` then ``name [unit]`` columns (paths as ``_x``/``_y``).
-
-    The format is the one :meth:`flexmech_problems.Target.from_csv` reads, so an optimum's
-    responses can serve as a target. NaN (a design that could not be simulated) is written
-    ``nan``.
-    """
-    _write_series_csv(path, t, series, series_unit)
-
-
-def read_series_csv(path: str | os.PathLike[str]) -> tuple[FloatArray, dict[str, FloatArray]]:
-    """Read a file written by :func:`write_series_csv` (or ``Target.to_csv``).
-
-    Returns
-    -------
-    (ndarray, dict)
-        The times (s) and ``{name: array}`` in the file's units (SI for files written here);
-        ``name_x``/``name_y`` column pairs become (n_t, 2) paths.
-    """
-    with open(path, newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r]
-    names = []
-    for h in rows[0]:
-        m = CSV_COLUMN.match(h)
-        if not m:
-            raise InputError(f"{path}: column header {h!r} must read 'name [unit]'")
-        names.append(m.group(1))
-    data = np.array([[float(c) for c in r] for r in rows[1:]], dtype=float).reshape(len(rows) - 1, len(names))
-    t = data[:, 0]
-    out, j = {}, 1
-    while j < len(names):
-        n = names[j]
-        if n.endswith("_x") and j + 1 < len(names) and names[j + 1] == n[:-2] + "_y":
-            out[n[:-2]] = data[:, j:j + 2].copy()
-            j += 2
-        else:
-            out[n] = data[:, j].copy()
-            j += 1
-    return t, out
 
 
 # -- problems ---------------------------------------------------------------------------------
@@ -358,38 +287,9 @@ def _problem_info(problem, config, target_info, objectives, weights) -> dict:
 
 
 # -- one algorithm ----------------------------------------------------------------------------
-class _Tracker(Callback):
-    """Best design per generation (feasible first, then the smallest objective)."""
-
-    def __init__(self, objective_of, running, on_generation=None):
-        super().__init__()
-        self.objective_of = objective_of
-        self.running = running
-        self.on_generation = on_generation
-        self.best = None  # (cv, f, x, e, g)
-        self.generation, self.n_eval, self.best_objective = [], [], []
-
-    def notify(self, algorithm):
-        pop = algorithm.opt
-        cand = None
-        if pop is not None and len(pop):
-            F = np.atleast_2d(pop.get("F"))
-            cv = np.asarray(pop.get("CV"), dtype=float).reshape(-1)
-            f = self.objective_of(F)
-            feas = cv <= 0
-            i = int(np.flatnonzero(feas)[np.argmin(f[feas])]) if feas.any() else int(np.argmin(cv))
-            G = pop.get("G")
-            g = np.atleast_2d(G)[i] if G is not None and np.size(G) else np.zeros(0)
-            cand = (max(float(cv[i]), 0.0), float(f[i]), np.array(pop.get("X")[i], dtype=float),
-                    np.array(np.atleast_2d(pop.get("E"))[i], dtype=float), np.array(g, dtype=float))
-        if cand is not None and (not self.running or self.best is None or cand[:2] < self.best[:2]):
-            self.best = cand
-        self.generation.append(int(algorithm.n_gen))
-        self.n_eval.append(int(algorithm.evaluator.n_eval))
-        ok = self.best is not None and self.best[0] <= 0
-        self.best_objective.append(self.best[1] if ok else float("nan"))
-        if self.on_generation is not None:
-            self.on_generation(self)
+def _best_objective(tracker):
+    """The tracker's best feasible objective per generation, NaN before the first feasible one."""
+    return [float("nan") if v is None else v for v in tracker.best_f]
 
 
 def _run_one(problem, name, config, *, objective_of, running, progress, index, count, label, role):
@@ -402,9 +302,10 @@ def _run_one(problem, name, config, *, objective_of, running, progress, index, c
     last = [0.0]
 
     def event(tr, done):
-        return ProgressEvent(label, index, count, tr.generation[-1] if tr.generation else 0, config["gens"],
-                             tr.n_eval[-1] if tr.n_eval else 0,
-                             tr.best_objective[-1] if tr.best_objective else float("nan"),
+        best = _best_objective(tr)
+        return ProgressEvent(label, index, count, tr.n_gen[-1] if tr.n_gen else 0, config["gens"],
+                             tr.n_evals[-1] if tr.n_evals else 0,
+                             best[-1] if best else float("nan"),
                              time.perf_counter() - t0, done=done, n_eval_max=budget)
 
     def on_generation(tr):
@@ -415,8 +316,9 @@ def _run_one(problem, name, config, *, objective_of, running, progress, index, c
             last[0] = now
             progress(event(tr, False))
 
-    tracker = _Tracker(objective_of, running, on_generation)
-    res = minimize(problem, algorithm, ("n_eval", budget), seed=config["seed"], callback=tracker, verbose=False)
+    # the front's pick (running=False) is the latest generation's best; a synthesis keeps the best ever
+    tracker = BestSoFar(objective_of, sources=("opt",), running=running, on_generation=on_generation)
+    res, tracker = minimize_tracked(problem, algorithm, ("n_eval", budget), seed=config["seed"], tracker=tracker)
     wall = time.perf_counter() - t0
     if progress is not None:
         progress(event(tracker, True))
@@ -424,7 +326,10 @@ def _run_one(problem, name, config, *, objective_of, running, progress, index, c
 
 
 def _run_record(problem, info, name, label, role, tracker, res, wall, config, best=None):
-    cv, f, x, e, g = best if best is not None else tracker.best
+    if best is None:
+        b = tracker.best
+        best = (max(b.cv, 0.0), b.f, b.x, b.errors, b.g)
+    cv, f, x, e, g = best
     return {
         "name": name,
         "label": label,
@@ -436,11 +341,11 @@ def _run_record(problem, info, name, label, role, tracker, res, wall, config, be
         "constraints": {n: float(v) for n, v in zip(problem.constraint_names, g)},
         "feasible": bool(cv <= 0),
         "n_eval": int(res.algorithm.evaluator.n_eval),
-        "n_gen": len(tracker.generation),
+        "n_gen": len(tracker.n_gen),
         "wall_time_s": float(wall),
         "seed": int(config["seed"]),
-        "history": {"generation": tracker.generation, "n_eval": tracker.n_eval,
-                    "best_objective": [_finite(v) for v in tracker.best_objective]},
+        "history": {"generation": list(tracker.n_gen), "n_eval": list(tracker.n_evals),
+                    "best_objective": [_finite(v) for v in _best_objective(tracker)]},
         "responses_file": f"data/responses_{name}.csv",
         "_x": x,
     }
@@ -694,14 +599,9 @@ def simulate_design(config: Mapping[str, Any] | None = None, **settings: Any) ->
     info = mechanism_info(mech)
     x = np.asarray(config["design"], dtype=float)
     shown = ", ".join(f"{n}={v:g}" for n, v in zip(info["variables"], x))
-    if mech == "slider-crank":
-        if not x[0] < x[1]:
-            raise InputError(f"--design {shown}: the crank l2 = {x[0]:g} mm is not shorter than the rod l3 = {x[1]:g} "
-                             f"mm, so the crank cannot turn fully (Eq. 25); choose l2 < l3")
-    else:
-        ok, reason = four_bar_assembly(*x)
-        if not bool(ok):
-            raise InputError(f"--design {shown}: this four-bar cannot turn its crank fully (Eq. 31): {reason}")
+    why = info["spec"].design_error(x)  # the mechanism's own assembly rule (e.g. Eq. 25 or Eq. 31)
+    if why is not None:
+        raise InputError(f"--design {shown}: {why}")
     try:
         r = info["simulate"](x, **config["model_options"])
     except (TypeError, ValueError) as exc:
