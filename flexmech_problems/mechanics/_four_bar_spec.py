@@ -103,7 +103,7 @@ FOUR_BAR = MechanismSpec(
     simulator=simulate_four_bar,
     options=("omega", "zeta", "n_elements", "initial_state", "geometric_stiffness", "rotating_frame", "max_step"),
     # the links' material and section (Table I: aluminium, the target's 1.5 mm x 24 mm), or per link
-    parameters={"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0, "link_properties": None},
+    parameters={"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0, "link_properties": None, "coupling": "substructured"},
     terms=(
         SynthesisTerm("crank_path", "crank_midpoint", "crank midpoint path"),
         SynthesisTerm("coupler_path", "coupler_midpoint", "coupler midpoint path"),
