@@ -55,7 +55,7 @@ def available() -> bool:
 # ---------------------------------------------------------------------------------------------
 # compiled parts (plain Python below, compiled with numba when it is importable)
 
-def _screen_py(c2, s2, omega, m_s, l2v, l3v, rho_av, rho_alv, g00, wb0sq, ratio, pw):
+def _screen_py(c2, s2, omega, m_s, l2v, l3v, rho_av, rho_alv, g00, wb0sq, ratio, pw):  # pragma: no mutate block (numba)
     # the rod's axial force from rigid-body dynamics at every node and its buckling quotient,
     # as mechanics._link.buckling (first mode's Rayleigh quotient; the worst node's coefficients)
     n_nodes = c2.shape[0]
@@ -96,7 +96,7 @@ def _screen_py(c2, s2, omega, m_s, l2v, l3v, rho_av, rho_alv, g00, wb0sq, ratio,
     return 0
 
 
-def _coupling_at_py(pc, dpc, gm, node, cm, cdm):
+def _coupling_at_py(pc, dpc, gm, node, cm, cdm):  # pragma: no mutate block (numba)
     # the coupling matrix C = sum_j p_j G_j of one design at a grid node, and its rate: built once
     # per node and shared by the predictor and the corrector of the step that ends there
     mb = gm.shape[1]
@@ -114,7 +114,7 @@ def _coupling_at_py(pc, dpc, gm, node, cm, cdm):
                     cdm[a, b] += dp * gab
 
 
-def _apply1_py(cm, cdm, q, qd, c, cd):
+def _apply1_py(cm, cdm, q, qd, c, cd):  # pragma: no mutate block (numba)
     # c = C q and c' = C' q + C q' on the bending block (offset 0); zero on the other modes
     for i in range(c.shape[0]):
         c[i] = 0.0
@@ -130,7 +130,7 @@ def _apply1_py(cm, cdm, q, qd, c, cd):
         cd[a] = accd
 
 
-def _solve_py(a, b, x):
+def _solve_py(a, b, x):  # pragma: no mutate block (numba)
     # Gaussian elimination with partial pivoting of one small system (a is overwritten); a
     # singular or non-finite system gives non-finite x, masked later as in the reference path
     m = b.shape[0]
@@ -159,7 +159,7 @@ def _solve_py(a, b, x):
         x[i] = acc / a[i, i]
 
 
-def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp):
+def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp):  # pragma: no mutate block (numba)
     # initial state at grid index 1, as mechanics._link.initial_state
     m = q0.shape[0]
     if not quasi:
@@ -210,7 +210,7 @@ def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rh
 
 
 def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, has_c, q0, qd0, h,
-                  r, start, n_t, rates, qs, qds, qdds, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1):
+                  r, start, n_t, rates, qs, qds, qdds, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1):  # pragma: no mutate block (numba)
     # one design's PECE propagation, the recurrences of modal._kernel_py (the coupling from one
     # matrix per node: the same sums regrouped, equal to rounding); keeps
     # the requested outputs and returns the peak |q| over every output (NaN if any is NaN)
@@ -289,7 +289,7 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
 def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, aload, end_a, mid_a,
                bmid, shorten, slope, gm, n_geo, rotating, elastic, quasi, d0, buckles, wv,
                er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, r, start, n_t, tgt, want, cand, trange,
-               floor, g00, wb0sq, err, dratio, bratio, finite, gone):
+               floor, g00, wb0sq, err, dratio, bratio, finite, gone):  # pragma: no mutate block (numba)
     n_nodes = c2.shape[0]
     n_des, m = wv.shape
     mb = bload.shape[1]
@@ -496,6 +496,8 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
     return 0
 
 
+# the functions compiled here carry "# pragma: no mutate block": numba cannot compile the
+# trampolines of mutation testing (docs/testing.md); tests compare this path with the numpy one
 if _numba is not None:
     _njit = _numba.njit(cache=True, error_model="numpy")
     _screen = _njit(_screen_py)

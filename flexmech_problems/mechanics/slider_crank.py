@@ -190,7 +190,7 @@ def simulate_slider_crank(
     return finish(parts, t, valid, reason, x, single, assembles)
 
 
-def slider_guide_rates(u, ud, udd, c3, s3, w3, al3):
+def slider_guide_rates(u, ud, udd, c3, s3, w3, al3):  # pragma: no mutate block (numba compiles it)
     """The slider's elastic x displacement ``s = u_L / cos(th3)`` and its first two rates.
 
     ``u, ud, udd``: the rod end's axial elastic displacement (m) and its rates; ``c3, s3``: the
