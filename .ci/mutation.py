@@ -18,6 +18,7 @@ mutmut keeps its results in mutants/, so an interrupted run resumes where it sto
 from __future__ import annotations
 
 import argparse
+import ast
 import re
 import subprocess
 import sys
@@ -98,12 +99,50 @@ def changed_modules(base):
     """Dotted module names of the mutated packages' files changed since ``base`` (committed or not)."""
     diff = subprocess.run(["git", "diff", "--name-only", base, "--", "flexmech_problems"], cwd=ROOT,
                           capture_output=True, text=True, check=True).stdout.split()
+    # new files not yet added to git: `git diff` does not list them
+    diff += subprocess.run(["git", "ls-files", "--others", "--exclude-standard", "--", "flexmech_problems"],
+                           cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
     mods = []
-    for path in diff:
+    for path in sorted(set(diff)):
         p = Path(path)
         if p.suffix == ".py" and len(p.parts) >= 3 and p.parts[1] in PACKAGES and (ROOT / p).exists():
             mods.append(".".join(p.with_suffix("").parts) + ".")
     return tuple(mods)
+
+
+def _jit_name(func):
+    """The name of a call's callee if it is a numba compiler (``njit``, ``numba.njit(...)``,
+    an alias such as ``_njit``), else None."""
+    while isinstance(func, ast.Call):  # numba.njit(cache=True)(f)
+        func = func.func
+    name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+    return name if "jit" in name.lower() else None
+
+
+def uncompilable_mutants():
+    """Functions of the mutated packages that numba compiles but mutmut would mutate.
+
+    numba cannot compile mutmut's trampolines, so such a function makes the clean run fail (as
+    the fused slider-crank kernel did): every function passed to ``njit``/``jit`` must carry
+    ``# pragma: no mutate block`` on its ``def`` line (the line of its colon). Decorated
+    functions are left alone by mutmut and need nothing. Returns ``["file:line name", ...]``.
+    """
+    defs, compiled = {}, set()
+    for pkg in PACKAGES:
+        for path in sorted((ROOT / "flexmech_problems" / pkg).rglob("*.py")):
+            src = path.read_text(encoding="utf-8")
+            lines = src.splitlines()
+            tree = ast.parse(src, filename=str(path))
+            for node in ast.walk(tree):
+                if isinstance(node, ast.FunctionDef) and not node.decorator_list:
+                    header = "\n".join(lines[node.lineno - 1:node.body[0].lineno - 1])
+                    defs.setdefault(node.name, []).append(
+                        (f"{path.relative_to(ROOT)}:{node.lineno}", "no mutate block" in header))
+                elif isinstance(node, ast.Call) and _jit_name(node.func) and node.args:
+                    arg = node.args[0]
+                    if isinstance(arg, ast.Name):
+                        compiled.add(arg.id)
+    return sorted(f"{where} {name}" for name in compiled for where, ok in defs.get(name, ()) if not ok)
 
 
 def main(argv=None):
@@ -120,21 +159,31 @@ def main(argv=None):
         ap.error(f"unknown package(s) {', '.join(bad)}; choose among {', '.join(PACKAGES)}")
     packages = tuple(a.packages) or PACKAGES
     extra = ["--max-children", str(a.max_children)] if a.max_children else []
+    if a.command in ("run", "changed"):
+        bad_jit = uncompilable_mutants()
+        if bad_jit:
+            print("numba compiles these functions, which mutmut would mutate (its trampolines do not "
+                  "compile): mark each `def` with `# pragma: no mutate block`:\n  " + "\n  ".join(bad_jit))
+            return 2
     if a.command == "changed":
         mods = changed_modules(a.base)
         if not mods:
             print(f"no file of {', '.join(PACKAGES)} changed since {a.base}: nothing to mutate")
             return 0
         print("mutating:", ", ".join(m.rstrip(".") for m in mods))
-        mutmut("run", *extra, *(m + "*" for m in mods))
+        rc = mutmut("run", *extra, *(m + "*" for m in mods))
+        if rc:
+            print(f"mutmut run failed (exit {rc}): no scores")
+            return rc
         score(sorted({m.split(".")[1] for m in mods}), mods)
         left = survivors(PACKAGES, mods)
         for n in left:
             print("survived:", n)
         return 1 if left else 0
+    rc = 0
     if a.command == "run":
         if packages == PACKAGES:
-            mutmut("run", *extra)  # everything configured; resumes, reruns what changes touched
+            rc = mutmut("run", *extra)  # everything configured; resumes, reruns what changes touched
         else:
             # mutmut reruns every mutant named on its command line: name only those of these
             # packages not yet detected (first run: the packages' patterns)
@@ -149,7 +198,12 @@ def main(argv=None):
 
                 todo = sorted(random.Random(a.seed).sample(sorted(todo), min(a.sample, len(todo))))
             if todo:
-                mutmut("run", *extra, *todo)
+                rc = mutmut("run", *extra, *todo)
+    if a.command == "run" and rc:
+        # e.g. the clean run failed: the table would only say "not run yet"
+        print(f"mutmut run failed (exit {rc}); the scores of what had run before:")
+        score(packages)
+        return rc
     if a.command == "survivors":
         for n in survivors(packages):
             print(n)
