@@ -41,4 +41,14 @@ try "path error: max of x and y instead of their sum (Eq. 30)" flexmech_problems
     's/sq = sq\[:, 0\] + sq\[:, 1\]/sq = np.maximum(sq[:, 0], sq[:, 1])/' tests/synthesis/test_error.py
 try "Eq. 25 always feasible" flexmech_problems/problems/slider_crank.py \
     's|g = \[X\[:, 0\] / X\[:, 1\] - 1.0\]|g = [np.minimum(X[:, 0] / X[:, 1] - 1.0, -1e-9)]|' tests/problems/test_problems.py
+# mutants of functions numba compiles (mutmut leaves them alone, see docs/testing.md), and
+# survivors of the mutmut runs whose code changed since
+try "slider guide: the second rate of 1/cos th3 dropped" flexmech_problems/mechanics/slider_crank.py \
+    's/udd \* f + 2 \* ud \* fd + u \* fdd/udd * f + 2 * ud * fd/' tests/mechanics/test_elastic_slider.py
+try "slider guide: the first rate of 1/cos th3 dropped" flexmech_problems/mechanics/slider_crank.py \
+    's/ud \* f + u \* fd, /ud * f, /' tests/mechanics/test_elastic_slider.py
+try "slider guide: 2 s3^2 w3^2 / c3^3 dropped from the second rate" flexmech_problems/mechanics/slider_crank.py \
+    's| + 2.0 \* s3\*\*2 \* w3\*\*2 / c3\*\*3||' tests/mechanics/test_elastic_slider.py
+try "elastic slider: load M a times cos th3 instead of over it" flexmech_problems/mechanics/slider_crank.py \
+    's|(mu_s \* k\["a"\] / c3)|(mu_s * k["a"] * c3)|' tests/mechanics/test_elastic_slider.py
 [ "$survivors" -eq 0 ]
