@@ -102,3 +102,69 @@ def test_joint_c_moves_by_the_follower_elongation_when_the_coupler_is_rigid(desi
     assert scale > 1e-8
     assert np.abs(along3).max() < 1e-5 * scale
     np.testing.assert_allclose(along4, delta4, rtol=0, atol=1e-6 * scale)
+
+
+def _branch(design, r):
+    l1, l2, l3, l4 = (v * 1e-3 for v in design)
+    for cx, cy, th3, th4 in _geometry(l1, l2, l3, l4, None):
+        if np.hypot(r["joint_C"][:, 0] - _at(cx, r["crank_angle"]), r["joint_C"][:, 1] - _at(cy, r["crank_angle"])).max() < 1e-3:
+            return th3, th4
+    pytest.fail("joint_C is on neither assembly branch")
+
+
+@pytest.mark.parametrize("densities", [(2660.0, 2660.0), (7800.0, 1200.0), (900.0, 8000.0)])
+def test_link_axial_forces_against_newton_euler_of_the_two_rigid_links(densities):
+    # rigid-body dynamics of the two uniform links (no gravity), written here: the follower's
+    # moment balance about D and the coupler's about B give the joint force F on the follower
+    # at C; the axial forces at the links' starts (B and D) follow from each link's balance
+    # along its axis. Different densities per link tell the links' masses apart.
+    design = [285.0, 100.0, 250.0, 250.0]
+    l1, l2, l3, l4 = (v * 1e-3 for v in design)
+    props = np.array([[densities[0], E_MOD, H, A], [densities[1], E_MOD, H, A]])
+    r = simulate_four_bar(np.asarray(design), link_properties=props, geometric_stiffness=False)
+    th3, th4 = _branch(design, r)
+    ang = r["crank_angle"]
+    w3, w4 = _at(_rate(th3), ang), _at(_rate(th4), ang)
+    al3, al4 = _at(_rate(_rate(th3)), ang), _at(_rate(_rate(th4)), ang)
+    t3, t4 = _at(th3, ang), _at(th4, ang)
+    e3 = np.stack([np.cos(t3), np.sin(t3)], -1)
+    e4 = np.stack([np.cos(t4), np.sin(t4)], -1)
+    a_b = -l2 * OMEGA**2 * np.stack([np.cos(ang), np.sin(ang)], -1)
+    m3, m4 = (rho * H * A * 1e-6 * length for rho, length in zip(densities, (l3, l4)))
+    cross = lambda u, v: u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]  # noqa: E731
+    # follower about D:  l4 e4 x F = m4 l4^2 / 3 al4
+    # coupler about B:  l3 e3 x (-F) = m3 l3^2 / 3 al3 + (m3 l3 / 2) e3 x a_B
+    rhs = np.stack([m4 * l4 * al4 / 3, -(m3 * l3 * al3 / 3 + m3 / 2 * cross(e3, a_b))], -1)
+    mat = np.stack([np.stack([-e4[:, 1], e4[:, 0]], -1), np.stack([-e3[:, 1], e3[:, 0]], -1)], 1)
+    force = np.linalg.solve(mat, rhs[..., None])[..., 0]  # (n_t, 2), on the follower at C
+    # follower: a point at s accelerates along it by -w4^2 s, so N(0) = F.e4 + m4 w4^2 l4 / 2
+    n_d = np.sum(force * e4, -1) + m4 * w4**2 * l4 / 2
+    # coupler: along it a point accelerates by a_B.e3 - w3^2 s, so N(0) = -F.e3 - m3 (a_B.e3 - w3^2 l3 / 2)
+    n_b = -np.sum(force * e3, -1) - m3 * (np.sum(a_b * e3, -1) - w3**2 * l3 / 2)
+    for name, ref in (("follower_axial_force", n_d), ("coupler_axial_force", n_b)):
+        scale = np.abs(ref).max()
+        assert scale > 0.05  # newtons
+        np.testing.assert_allclose(r[name], ref, rtol=0, atol=1e-8 * scale, err_msg=name)
+
+
+def test_link_midpoint_axial_displacement_is_that_of_a_clamped_bar_under_its_inertia():
+    # axial field fixed at both ends under the distributed inertial force -rho A (a0 + a1 s / L)
+    # (a0 = a_B . e3 for the coupler, 0 for the follower; a1 = -w^2 L): quasi-statically
+    # u(L/2) = -(rho / E) L^2 (a0 / 8 + a1 / 16) (the fixed-fixed bar's Green's function). A
+    # square 24 mm section keeps the second-order shortening of the bent link (also in
+    # *_midpoint_axial; it falls as h^-4: measured 6e-3 / 5e-2 of the coupler's / follower's
+    # field at h = 6 mm, 4e-5 / 2e-4 at 24 mm) out of the way; the axial modes are 2,500 times
+    # the crank speed.
+    design = [285.0, 100.0, 250.0, 250.0]
+    l1, l2, l3, l4 = (v * 1e-3 for v in design)
+    r = simulate_four_bar(np.asarray(design), h=24.0)
+    th3, th4 = _branch(design, r)
+    ang = r["crank_angle"]
+    w3, w4 = _at(_rate(th3), ang), _at(_rate(th4), ang)
+    ab_e3 = -l2 * OMEGA**2 * np.cos(ang - _at(th3, ang))
+    refs = {"coupler_midpoint_axial": -(RHO / E_MOD) * l3**2 * (ab_e3 / 8 - w3**2 * l3 / 16),
+            "follower_midpoint_axial": -(RHO / E_MOD) * l4**2 * (-(w4**2) * l4 / 16)}
+    for name, ref in refs.items():
+        scale = np.abs(ref).max()
+        assert scale > 1e-9  # metres
+        np.testing.assert_allclose(r[name], ref, rtol=0, atol=1e-3 * scale, err_msg=name)
