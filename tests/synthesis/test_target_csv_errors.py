@@ -80,3 +80,10 @@ def test_a_column_given_twice_is_refused_with_both_positions(tmp_path):
     with pytest.raises(ValueError) as info:
         Target.from_csv(p)
     assert str(info.value) == f"{p}: column 'slider_velocity' appears twice (columns 2 and 3); keep one"
+
+
+@pytest.mark.parametrize("design, why", [([50, 350, "x", 71e9, 1.5, 24], "a numeric array; got dtype <U"),
+                                         ([50, 350, 2660 + 1j, 71e9, 1.5, 24], "real; got a complex array")])
+def test_a_bad_reference_design_is_named_design(design, why):
+    with pytest.raises(ValueError, match=rf"^design must be {why}"):
+        Target.from_design("slider-crank", design)
