@@ -106,7 +106,11 @@ def changed_modules(base):
     for path in sorted(set(diff)):
         p = Path(path)
         if p.suffix == ".py" and len(p.parts) >= 3 and p.parts[1] in PACKAGES and (ROOT / p).exists():
-            mods.append(".".join(p.with_suffix("").parts) + ".")
+            if p.stem == "__init__":
+                # mutmut names a package's own functions "pkg.x_f__mutmut_N" (no "__init__")
+                mods.append(".".join(p.parent.parts) + ".x")
+            else:
+                mods.append(".".join(p.with_suffix("").parts) + ".")
     return tuple(mods)
 
 
@@ -170,7 +174,7 @@ def main(argv=None):
         if not mods:
             print(f"no file of {', '.join(PACKAGES)} changed since {a.base}: nothing to mutate")
             return 0
-        print("mutating:", ", ".join(m.rstrip(".") for m in mods))
+        print("mutating:", ", ".join(m.rstrip(".").removesuffix(".x") for m in mods))
         rc = mutmut("run", *extra, *(m + "*" for m in mods))
         if rc:
             print(f"mutmut run failed (exit {rc}): no scores")
