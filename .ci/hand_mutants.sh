@@ -51,4 +51,10 @@ try "slider guide: 2 s3^2 w3^2 / c3^3 dropped from the second rate" flexmech_pro
     's| + 2.0 \* s3\*\*2 \* w3\*\*2 / c3\*\*3||' tests/mechanics/test_elastic_slider.py
 try "elastic slider: load M a times cos th3 instead of over it" flexmech_problems/mechanics/slider_crank.py \
     's|(mu_s \* k\["a"\] / c3)|(mu_s * k["a"] * c3)|' tests/mechanics/test_elastic_slider.py
+try "slider-crank: the rerun of parametrically unstable rods (buckles & gone)" flexmech_problems/mechanics/slider_crank.py \
+    's/buckles = buckles | gone/buckles = buckles \& gone/' tests/mechanics/test_slider_crank_stability.py
+try "four-bar joint C: the follower elongation's N2 / 3 term as N2 / 4" flexmech_problems/mechanics/four_bar.py \
+    's|lk\["N"\]\[:, 2\] / 3)|lk["N"][:, 2] / 4)|' tests/mechanics/test_four_bar_joint.py
+try "four-bar: a buckled link masked only when both buckle" flexmech_problems/mechanics/four_bar.py \
+    's/unstable = unstable | diverged(q, scale)/unstable = unstable \& diverged(q, scale)/' tests/mechanics/test_four_bar_stability.py
 [ "$survivors" -eq 0 ]
