@@ -55,6 +55,6 @@ try "slider-crank: the rerun of parametrically unstable rods (buckles & gone)" f
     's/buckles = buckles | gone/buckles = buckles \& gone/' tests/mechanics/test_slider_crank_stability.py
 try "four-bar joint C: the follower elongation's N2 / 3 term as N2 / 4" flexmech_problems/mechanics/four_bar.py \
     's|lk\["N"\]\[:, 2\] / 3)|lk["N"][:, 2] / 4)|' tests/mechanics/test_four_bar_joint.py
-try "four-bar: a buckled link masked only when both buckle" flexmech_problems/mechanics/four_bar.py \
+try "four-bar: a diverging link masked only if it also buckles" flexmech_problems/mechanics/four_bar.py \
     's/unstable = unstable | diverged(q, scale)/unstable = unstable \& diverged(q, scale)/' tests/mechanics/test_four_bar_stability.py
 [ "$survivors" -eq 0 ]
