@@ -87,3 +87,14 @@ def test_a_column_given_twice_is_refused_with_both_positions(tmp_path):
 def test_a_bad_reference_design_is_named_design(design, why):
     with pytest.raises(ValueError, match=rf"^design must be {why}"):
         Target.from_design("slider-crank", design)
+
+
+def test_target_arrays_that_are_not_real_numbers_are_named():
+    t = [0.0, 0.004, 0.008, 0.012, 0.016]
+    v = [1.0, 2.0, 1.5, 1.2, 0.9]
+    with pytest.raises(ValueError, match=r"^t must be a numeric array; got dtype <U"):
+        Target("slider-crank", ["0", "a", "b", "c", "d"], {"slider_velocity": v})
+    with pytest.raises(ValueError, match=r"^slider_velocity must be real; got a complex array"):
+        Target("slider-crank", t, {"slider_velocity": [1 + 1j] * 5})
+    with pytest.raises(ValueError, match=r"^design must be a numeric array; got ragged or mixed data"):
+        Target("slider-crank", t, {"slider_velocity": v}, design=[[1, 2], [3]])
