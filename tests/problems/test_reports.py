@@ -134,3 +134,7 @@ def test_identifiability_uses_its_step(paper):
     # the fourth singular value is the step**4 truncation (module comment of FD_STEP)
     coarse, fine = identifiability(paper, X, step=1e-3), identifiability(paper, X)
     assert coarse.singular_values[3] > 1e-9 > fine.singular_values[3]
+
+
+def test_equivalent_designs_default_count(paper):
+    assert paper.equivalent_designs(X, seed=3).shape == (20, 6)  # n defaults to 20
