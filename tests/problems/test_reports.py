@@ -138,3 +138,19 @@ def test_identifiability_uses_its_step(paper):
 
 def test_equivalent_designs_default_count(paper):
     assert paper.equivalent_designs(X, seed=3).shape == (20, 6)  # n defaults to 20
+
+
+def test_a_nearly_null_direction_beyond_the_scaling_laws_is_reported():
+    # the full model's fifth singular value is 1.2e-5 (module comment of FD_STEP): with
+    # rtol = 1e-4 it counts as null, one more than the exact groups explain
+    full = fm.SliderCrankSynthesis()
+    strict, loose = full.identifiability(X), full.identifiability(X, rtol=1e-4)
+    assert strict.rank == 5 and loose.rank == 4
+    assert loose.null_directions.shape == (2, 6) and loose.exact_null_directions.shape == (1, 6)
+    assert len(loose.groups) == len(strict.groups) + 1
+    extra = loose.groups[-1]
+    assert extra.startswith("numerical: ") and extra.endswith(" nearly undetermined")
+    # the extra direction is orthogonal to the exact invariance
+    d = extra[len("numerical: "): -len(" nearly undetermined")]
+    assert re.fullmatch(r"([+-]\d\.\d\d ln \w+ ?)+", d)
+    assert not any(g.startswith("numerical") for g in strict.groups)
