@@ -154,3 +154,18 @@ def test_a_nearly_null_direction_beyond_the_scaling_laws_is_reported():
     d = extra[len("numerical: "): -len(" nearly undetermined")]
     assert re.fullmatch(r"([+-]\d\.\d\d ln \w+ ?)+", d)
     assert not any(g.startswith("numerical") for g in strict.groups)
+
+
+def test_four_bar_design_constructor_arguments():
+    p = fm.FourBarDesign()
+    assert p.kind == "error" and p.objective_names == ("error",)
+    assert p.materials == tuple(fm.list_materials())
+    two = fm.FourBarDesign(materials=["S355", "Ti-6Al-4V"], yield_safety=3.0, frequency_ratio=4.0)
+    assert two.materials == ("S355", "Ti-6Al-4V")
+    assert two.vars["coupler_material"].options == ["S355", "Ti-6Al-4V"]
+    assert two.limits["yield_safety"] == 3.0 and two.limits["frequency_ratio"] == 4.0
+    assert fm.FourBarDesign("error-mass").objective_names == ("error", "link mass (kg)")
+    with pytest.raises(ValueError, match=r"^kind must be 'error' or 'error-mass'; got 'lightest'$"):
+        fm.FourBarDesign("lightest")
+    with pytest.raises(ValueError, match=r"^materials must name at least one catalogue material$"):
+        fm.FourBarDesign(materials=[])
