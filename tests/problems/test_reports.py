@@ -169,3 +169,13 @@ def test_four_bar_design_constructor_arguments():
         fm.FourBarDesign("lightest")
     with pytest.raises(ValueError, match=r"^materials must name at least one catalogue material$"):
         fm.FourBarDesign(materials=[])
+
+
+def test_flexmech_fused_0_switches_the_fused_kernel_off(paper, monkeypatch):
+    calls = []
+    monkeypatch.setattr(paper, "_fused", lambda X: calls.append(len(X)) or None)
+    paper.evaluate(np.array([X]))
+    assert calls == [1]  # the kernel is asked by default
+    monkeypatch.setenv("FLEXMECH_FUSED", "0")
+    e = paper.evaluate(np.array([X]), return_values_of=["E"])
+    assert calls == [1] and np.all(np.isfinite(e))  # not asked: the numpy path answered
