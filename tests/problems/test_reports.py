@@ -179,3 +179,31 @@ def test_flexmech_fused_0_switches_the_fused_kernel_off(paper, monkeypatch):
     monkeypatch.setenv("FLEXMECH_FUSED", "0")
     e = paper.evaluate(np.array([X]), return_values_of=["E"])
     assert calls == [1] and np.all(np.isfinite(e))  # not asked: the numpy path answered
+
+
+def test_four_bar_design_passes_limits_bounds_model_and_target_on():
+    tgt = fm.get_problem("four-bar-combined").target
+    p = fm.FourBarDesign(materials=["S355"], fatigue_safety=4.0, buckling_safety=5.0, bounds={"l1": (200.0, 300.0)},
+                         target=tgt, zeta=0.03)
+    assert p.limits["fatigue_safety"] == 4.0 and p.limits["buckling_safety"] == 5.0
+    assert p.box["l1"] == (200.0, 300.0) and p.vars["l1"].bounds == (200.0, 300.0)
+    assert p.target is tgt
+    assert p.model_options["zeta"] == 0.03
+    for k, v in {"n_elements": 8, "geometric_stiffness": True, "rotating_frame": True}.items():
+        assert p.model_options[k] == v, k
+    # one material: its properties are those of the catalogue
+    res = p.evaluate([{"l1": 285.0, "l2": 100.0, "l3": 250.0, "l4": 250.0, "coupler_material": "S355",
+                       "coupler_h": 1.5, "coupler_a": 24.0, "follower_material": "S355", "follower_h": 1.5,
+                       "follower_a": 24.0}], return_values_of=["F"])
+    assert np.all(np.isfinite(res))
+    for k in ("rho", "E", "h", "a", "link_properties"):
+        with pytest.raises(ValueError, match=rf"^'{k}' is a design variable of this problem, not a model option$"):
+            fm.FourBarDesign(**{k: 1.0})
+
+
+def test_design_report_of_the_continuous_encoding_is_the_same():
+    p = fm.SliderCrankDesign("error")
+    a = 24 * 2660 / 7850
+    by_name = p.describe({"l2": 50.0, "l3": 350.0, "material": "S355", "h": 1.5, "a": a})
+    by_index = p.describe([50.0, 350.0, p.materials.index("S355") + 0.5, 1.5, a])
+    assert by_index == by_name
