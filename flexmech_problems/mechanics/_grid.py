@@ -52,15 +52,19 @@ def finish(parts, t, valid, reason, design, single, assembles=None):
     and deflection ratios: arrays without a time axis) stay for designs that assemble but were
     masked for another reason (e.g. buckling), since they say why. A design whose results are
     not finite (an overflow far outside real mechanisms) is masked too: a valid design never
-    has a NaN or infinite response.
+    has a NaN or infinite response, except a buckling safety factor, which is +inf for a link
+    never in compression.
     """
     out = Responses({k: np.concatenate([p[k] for p in parts]) for k in parts[0]})
     assembles = valid if assembles is None else assembles
     floats = {k: v for k, v in out.items() if v.dtype.kind == "f"}
     with np.errstate(invalid="ignore"):
         finite = np.ones(valid.shape, dtype=bool)
-        for v in floats.values():
-            finite &= np.isfinite(v.reshape(v.shape[0], -1)).all(axis=1)
+        for k, v in floats.items():
+            # a buckling safety factor is +inf, legitimately, for a link never in compression
+            # (e.g. over a short time grid); only NaN says it overflowed
+            ok = ~np.isnan(v) if k.endswith("_buckling_safety") else np.isfinite(v)
+            finite &= ok.reshape(v.shape[0], -1).all(axis=1)
     overflow = valid & ~finite
     if overflow.any():
         valid = valid & finite
