@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..mechanics import FOUR_BAR_UNITS, FOUR_BAR_VARIABLES, simulate_four_bar
+from ..mechanics import _fused_four_bar as _ffb
 from ..synthesis import FOUR_BAR_RESPONSES
 from ._base import SynthesisProblem
 
@@ -39,6 +40,16 @@ class _FourBarBase(SynthesisProblem):
     def simulate(X: npt.ArrayLike, t: npt.ArrayLike | None, **options: Any) -> Responses:
         """The responses (SI) of designs ``X`` (paper units) at times ``t`` (s): :func:`simulate_four_bar`."""
         return simulate_four_bar(X, t, **options)
+
+    def _fused(self, X):
+        # the compiled kernel computes every option of simulate_four_bar it knows; an option added
+        # since (kernel_options gives None) takes the numpy path
+        if not _ffb.available() or _ffb.kernel_options(self.model_options) is None:
+            return None
+        keys = [self.catalog[name].key for name in self.error_names]
+        out = _ffb.four_bar_errors(X, self.t, {k: self._target_on_grid[k] for k in keys},
+                                   self.normalization, **self.model_options)
+        return out, out.pop("errors")
 
     def _constraints(self, X, r):
         l1, l2, l3, l4 = X.T
@@ -76,6 +87,11 @@ class FourBarSynthesis(_FourBarBase):
     -----
     Constraints (``G <= 0``): the three inequalities of Eq. (31) divided by ``l1 + l2 + l3 + l4``
     and, with geometric stiffness, the larger link buckling ratio minus 1.
+
+    ``evaluate`` runs a fused compiled kernel that computes the errors without the response
+    series (the same ``F``, ``G``, ``E`` as :func:`~flexmech_problems.simulate_four_bar`
+    followed by Eq. 24, to rounding; ``docs/performance.md``); ``problem.use_fused = False`` or
+    the environment variable ``FLEXMECH_FUSED=0`` selects that numpy path.
     """
 
     def __init__(self, synthesis: str = "combined", *, target: Target | None = None,

@@ -1,0 +1,110 @@
+"""The fused four-bar kernel against the numpy simulator followed by Eq. 24 (the reference).
+
+Both paths compute the same model with the same operations; what may differ is the order of a
+few sums (the coupling matrices, numpy's pairwise reductions) and LAPACK's solve: agreement to
+1e-12 relative is rounding. Without coupling (the paper's model) the target design's own errors
+come out exactly zero, as on the numpy path.
+"""
+
+import numpy as np
+import pytest
+
+import flexmech_problems as fm
+from flexmech_problems.mechanics._fused_four_bar import FUSED_KEYS, four_bar_errors, kernel_options
+from flexmech_problems.synthesis import normalized_rms
+
+PAPER = {"n_elements": 2, "geometric_stiffness": False, "rotating_frame": False}
+TARGET = np.array([285.0, 100.0, 250.0, 250.0])
+RATIOS = ("coupler_buckling_ratio", "follower_buckling_ratio", "coupler_deflection_ratio",
+          "follower_deflection_ratio")
+# every option the kernel branches on, beyond the two presets the problems use
+OTHERS = [
+    {"geometric_stiffness": False, "rotating_frame": True, "initial_state": "undeformed"},
+    {"geometric_stiffness": True, "rotating_frame": False, "n_elements": 3, "zeta": 0.0},
+    {"h": 0.9, "a": 8.0, "omega": 30.0},  # slender and fast: buckles or diverges
+    {"h": 0.6, "a": 8.0, "geometric_stiffness": False},  # slender, no axial force: deflects too far
+]
+# the masks each of the last two cases must reach (a part of its reasons)
+MASKS = {0.9: ("buckles", "diverges"), 0.6: ("the coupler deflects", "the follower deflects")}
+
+
+def _designs(rng, n):
+    lo = np.array([200.0, 50.0, 150.0, 150.0])
+    hi = np.array([400.0, 150.0, 400.0, 400.0])
+    x = lo + (hi - lo) * rng.random((n, 4))
+    x[::9, 1] = 1.1 * x[::9, 0]  # crank longer than the frame: does not assemble
+    x[1] = [285.0, 100.0, 250.0, 250.0]
+    x[2] = [300.0, 140.0, 380.0, 390.0]  # long links: the largest deflections of the box
+    x[3, 2] = 1e300  # outside the range the model can compute
+    return x
+
+
+def _compare(x, opts, normalization, t=None):
+    ref_t = fm.simulate_four_bar(TARGET, t, **opts)
+    targets = {k: ref_t[k] for k in FUSED_KEYS}
+    with pytest.warns(fm.mechanics.ImplausibleInputWarning):
+        r = fm.simulate_four_bar(x, t, **opts)
+    with pytest.warns(fm.mechanics.ImplausibleInputWarning):
+        f = four_bar_errors(x, t, targets, normalization, **opts)
+    assert np.array_equal(r["valid"], f["valid"])
+    for k in RATIOS:
+        assert np.array_equal(np.isnan(r[k]), np.isnan(f[k])), k
+        np.testing.assert_allclose(f[k], r[k], rtol=1e-12, atol=0, equal_nan=True, err_msg=k)
+    v = r["valid"]
+    for j, k in enumerate(FUSED_KEYS):
+        e = normalized_rms(r[k][v], targets[k], normalization)
+        # relative, but an error that is zero to rounding (the target design itself) absolutely
+        np.testing.assert_allclose(f["errors"][v, j], e, rtol=1e-12, atol=1e-15, err_msg=k)
+    assert np.isnan(f["errors"][~v]).all()
+    return r, f
+
+
+@pytest.mark.parametrize("normalization", ["candidate", "target"])
+@pytest.mark.parametrize("preset", ["paper", "default"])
+def test_fused_matches_reference(preset, normalization):
+    r, _ = _compare(_designs(np.random.default_rng(3), 80), PAPER if preset == "paper" else {}, normalization)
+    v = r["valid"]
+    assert 0 < (~v).sum() < v.size  # both kinds of rows were compared
+
+
+@pytest.mark.parametrize("opts", OTHERS)
+def test_fused_matches_reference_other_options(opts):
+    r, _ = _compare(_designs(np.random.default_rng(4), 40), opts, "candidate")
+    reasons = " ".join(r["reason"])
+    for part in MASKS.get(opts.get("h"), ()):
+        assert part in reasons
+    if "h" in opts:
+        assert 0 < r["valid"].sum()
+
+
+def test_fused_per_link_properties_and_a_coarse_grid():
+    # 9 output points 0.02 s apart from t = 0.04 s: refined internally (stride 5), outputs offset
+    t = 0.04 + 0.02 * np.arange(9)
+    props = np.array([[2660.0, 71e9, 1.5, 24.0], [7850.0, 200e9, 1.0, 20.0]])
+    _compare(_designs(np.random.default_rng(5), 20), {"link_properties": props}, "target", t=t)
+
+
+def test_target_design_has_zero_error_and_bad_input_is_refused():
+    ref = fm.simulate_four_bar(TARGET, None, **PAPER)
+    out = four_bar_errors(TARGET[None], None, {k: ref[k] for k in FUSED_KEYS}, **PAPER)
+    assert out["valid"][0] and np.all(out["errors"] == 0.0)
+    with pytest.raises(ValueError, match="joint_C"):
+        four_bar_errors(TARGET[None], None, {"joint_C": ref["joint_C"]})
+    with pytest.raises(TypeError, match="omga"):
+        four_bar_errors(TARGET[None], None, {}, omga=3.0)
+    with pytest.raises(ValueError, match="zeta"):
+        four_bar_errors(TARGET[None], None, {}, zeta=1.5)
+    # an option the kernel does not compute sends the caller to the numpy path
+    assert kernel_options({"zeta": 0.01}) is not None and kernel_options({"new_option": 1}) is None
+
+
+def test_fused_rows_do_not_depend_on_their_batch():
+    # a population evaluates bit for bit like its rows one by one (as the numpy path does)
+    x = _designs(np.random.default_rng(6), 12)[4:]  # in-range rows only (no warning)
+    ref = fm.simulate_four_bar(TARGET, None)
+    targets = {k: ref[k] for k in FUSED_KEYS}
+    whole = four_bar_errors(x, None, targets)
+    for i in range(x.shape[0]):
+        one = four_bar_errors(x[i : i + 1], None, targets)
+        for k in ("valid", "errors") + RATIOS:
+            np.testing.assert_array_equal(one[k][0], whole[k][i], err_msg=k)
