@@ -99,23 +99,26 @@ def kernel_options(options):
 # ---------------------------------------------------------------------------------------------
 # compiled parts (plain Python below, compiled with numba when it is importable)
 
-def _coupling_at_py(pc, dpc, gm, node, cm, cdm):
+def _coupling_at_py(pc, dpc, gm, n_geo, node, cm, cdm):
     # per link block (coupler, follower) C = sum_j p_j G_j at a grid node, and its rate; each
-    # entry summed in registers over j in ascending order (the order of Coupling.matrix)
+    # entry summed over j in ascending order (the order of Coupling.matrix): the dense geometric
+    # matrices without a branch (so the loop vectorises), the rotating-frame identity (the last
+    # column, if any) on the diagonal only
     mb = gm.shape[1]
-    ncol = gm.shape[0]
+    rot = gm.shape[0] > n_geo
     for lk in range(2):
         for a in range(mb):
             for b in range(mb):
                 acc = 0.0
                 accd = 0.0
-                for jj in range(ncol):
-                    gab = gm[jj, a, b]
-                    if gab != 0.0:
-                        acc += pc[node, lk, jj] * gab
-                        accd += dpc[node, lk, jj] * gab
+                for jj in range(n_geo):
+                    acc += pc[node, lk, jj] * gm[jj, a, b]
+                    accd += dpc[node, lk, jj] * gm[jj, a, b]
                 cm[lk, a, b] = acc
                 cdm[lk, a, b] = accd
+            if rot:
+                cm[lk, a, a] += pc[node, lk, n_geo]
+                cdm[lk, a, a] += dpc[node, lk, n_geo]
 
 
 def _apply2_py(cm, cdm, q, qd, c, cd):
@@ -183,7 +186,7 @@ def _block_matrix(src, gm, mb, om2, amat, diag):
             amat[i, i] += om2[i]
 
 
-def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, has_c, q0, qd0, h,
+def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo, has_c, q0, qd0, h,
                   r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm):
     # one design's PECE propagation (the recurrences of modal._kernel_py, the coupling from one
     # matrix per link and node); keeps q at the output times and, per link, the elastic
@@ -203,7 +206,7 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
         c0[i] = 0.0
         cd0[i] = 0.0
     if has_c:
-        _coupling_at(pc, dpc, gm, 1, cm, cdm)
+        _coupling_at(pc, dpc, gm, n_geo, 1, cm, cdm)
         _apply2(cm, cdm, qk, qdk, c0, cd0)
     for k in range(n_out):
         if k > 0:
@@ -226,7 +229,7 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
                     pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
                     qk[i] = pi / wd[n, i]
                     qdk[i] = pr + s2r[n, i] * qk[i]
-                _coupling_at(pc, dpc, gm, k + 1, cm, cdm)
+                _coupling_at(pc, dpc, gm, n_geo, k + 1, cm, cdm)
                 _apply2(cm, cdm, qk, qdk, c1, cd1)
                 for i in range(m):
                     b1 = h * cd1[i]
@@ -466,8 +469,8 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
             _rates(pc, dpc, h)
         scale = DIVERGENCE_SCALE * min(l3, l4)
         _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-        peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, has_c, q0, qd0,
-                          h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1,
+        peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo, has_c, q0,
+                          qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1,
                           cm, cdm)
         if geo and not unstable:
             rerun = False
@@ -489,8 +492,8 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _fill_geo(pc, ncoef, den, True, n_geo)
                 _rates(pc, dpc, h)
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, has_c,
-                                  q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
+                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo,
+                                  has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
                                   c0, cd0, c1, cd1, cm, cdm)
                 if not peak <= scale:  # the correction tipped it over
                     unstable = True
@@ -499,8 +502,8 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _fill_geo(pc, ncoef, den, False, n_geo)
                 _rates(pc, dpc, h)
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, has_c,
-                                  q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
+                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo,
+                                  has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
                                   c0, cd0, c1, cd1, cm, cdm)
         buckles[n] = unstable
         # responses at the output times (kinematics nodes are one ahead: they start at -h)
@@ -700,17 +703,23 @@ def four_bar_errors(X, t, targets, normalization="candidate", **options):
     th_out = th2[start + 1 : start + 1 + (n_t - 1) * r + 1 : r]
 
     n = xs.shape[0]
-    err = np.empty((n, 5))
-    dratio = np.empty((n, 2))
-    bratio = np.empty((n, 2))
-    finite = np.empty(n, dtype=np.bool_)
+    # only the designs that assemble are simulated (the simulator runs the others on a placeholder
+    # geometry whose results it blanks): a box with many non-Grashof designs costs what it yields
+    run = np.flatnonzero(valid)
+    err = np.full((n, 5), np.nan)
+    dratio = np.full((n, 2), np.nan)
+    bratio = np.full((n, 2), np.nan)
+    finite = np.ones(n, dtype=np.bool_)
     buckles = np.zeros(n, dtype=np.bool_)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        for i in range(0, n, _CHUNK):
-            sl = slice(i, min(i + _CHUNK, n))
-            _chunk(xs[sl], props[sl], grid, c2, s2, np.cos(th_out), np.sin(th_out), omega, zeta, n_el, init,
+        for i in range(0, run.size, _CHUNK):
+            rows = run[i : i + _CHUNK]
+            e_, d_, b_ = np.empty((rows.size, 5)), np.empty((rows.size, 2)), np.empty((rows.size, 2))
+            f_, k_ = np.empty(rows.size, dtype=np.bool_), np.zeros(rows.size, dtype=np.bool_)
+            _chunk(xs[rows], props[rows], grid, c2, s2, np.cos(th_out), np.sin(th_out), omega, zeta, n_el, init,
                    geometric, rotating, r, start, n_t, tgt, want, normalization == "candidate", trange, floor,
-                   err[sl], dratio[sl], bratio[sl], finite[sl], buckles[sl])
+                   e_, d_, b_, f_, k_)
+            err[rows], dratio[rows], bratio[rows], finite[rows], buckles[rows] = e_, d_, b_, f_, k_
 
     # the masks of simulate_four_bar and finish(), in the same order
     buckles &= valid
