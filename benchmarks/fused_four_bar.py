@@ -248,7 +248,7 @@ def main(argv=None):
                 [tgt[k].reshape(p.t.size, -1).T for k in FUSED_KEYS]))
             # the loop simulates the designs that assemble, as the kernel does (the box holds
             # non-Grashof designs, which neither path simulates)
-            ok = fm.four_bar_assembly(*x.T)[0]
+            ok = fm.mechanics.four_bar_assembly(*x.T)[0]
             xa = x[ok]
 
             def minimal():

@@ -31,6 +31,9 @@ __all__ = ["SynthesisProblem", "INFEASIBLE_ERROR", "VALIDITY_CONSTRAINT", "check
 INFEASIBLE_ERROR = 1e3
 #: name of the constraint every problem has last: the design lies in the model's range
 VALIDITY_CONSTRAINT = "model validity"
+#: designs per simulator call on the numpy path: the response series of one call (about 20 kB
+#: per design) stay bounded, so a large population is evaluated in bounded memory
+EVAL_CHUNK = 4096
 
 
 def check_bounds(names: Sequence[str], units: Sequence[str], defaults: Mapping[str, Sequence[float]],
@@ -137,10 +140,13 @@ class SynthesisProblem(Problem):
             r, e = fused
             valid = np.asarray(r["valid"], dtype=bool)
             errors = np.where(valid[:, None], e, INFEASIBLE_ERROR)
-        else:
+        elif X.shape[0] <= EVAL_CHUNK:
             r = self.simulate(X, self.t, **self.model_options)
             valid = np.asarray(r["valid"], dtype=bool)
             errors = self.response_errors(r)
+        else:
+            r, errors = self._chunked(X)
+            valid = r["valid"]
         # a safety net: the simulator masks non-finite responses and a constant target is refused
         # up front, so an error that is not finite here would be a defect; it never passes as feasible
         broken = ~np.isfinite(errors).all(axis=1)
@@ -175,6 +181,20 @@ class SynthesisProblem(Problem):
                 key = self.catalog[name].key
                 errors[valid, j] = normalized_rms(r[key][valid], self._target_on_grid[key], self.normalization)
         return errors
+
+    def _chunked(self, X):
+        """``(results, errors)`` of the numpy path in chunks of :data:`EVAL_CHUNK` designs:
+        ``results`` keeps the per-design arrays (validity, ratios) the constraints read, not the
+        series, so the memory is that of one chunk whatever the population."""
+        parts, errors = [], []
+        for i in range(0, X.shape[0], EVAL_CHUNK):
+            r = self.simulate(X[i : i + EVAL_CHUNK], self.t, **self.model_options)
+            errors.append(self.response_errors(r))
+            parts.append({k: v for k, v in r.items() if isinstance(v, np.ndarray) and v.ndim == 1
+                          and v.shape[0] == r["valid"].shape[0]})
+        out = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+        out["valid"] = out["valid"].astype(bool)
+        return out, np.concatenate(errors)
 
     def _fused(self, X):
         """``(results, errors)`` from a fused kernel, or None to take the numpy path: ``results``
