@@ -13,7 +13,8 @@ equations in pure module-level functions (``_ica``, ``_abc``, ``_acor``,
 ``_sa``).
 
 :func:`get_algorithm` builds any of ``GA, SA, DE, PSO, ICA, ABC, AC`` (and
-``NSGA2, NSGA3, MOEAD``) by name with comparable evaluation budgets.
+``NSGA2, NSGA3, MOEAD``) by name with comparable evaluation budgets; :func:`run_lockstep` runs
+one algorithm for several seeds together, their populations evaluated in one call per generation.
 """
 
 from ._abc import (
@@ -41,6 +42,7 @@ from ._ica import (
     normalized_power,
     revolve,
 )
+from ._lockstep import run_lockstep
 from ._registry import ALGORITHM_NAMES, get_algorithm, list_algorithms
 from ._sa import (
     SA,
@@ -62,6 +64,8 @@ __all__ = [
     "ALGORITHM_NAMES",
     "get_algorithm",
     "list_algorithms",
+    # several seeds of one cell advanced together, one evaluation call per generation
+    "run_lockstep",
     # shared helpers
     "feasibility_first_argsort",
     "is_better",

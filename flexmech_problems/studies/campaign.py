@@ -439,7 +439,7 @@ class Campaign:
 
     def run(self, store: StoreLike | None = None, *, workers: int = 1, scheduler: str | None = None,
             client: Any = None, resume: bool = False, progress: Callable[[dict[str, Any]], None] | None = None,
-            command: str | None = None) -> CampaignResult:
+            command: str | None = None, lockstep: int = 1) -> CampaignResult:
         """Run every pending run and write each into ``store`` as it finishes.
 
         Parameters
@@ -459,6 +459,10 @@ class Campaign:
             Called with a dict per finished run (``i``, ``n``, the record).
         command : str, optional
             The command line, recorded in the store's ``sessions`` table.
+        lockstep : int, default 1
+            Above 1, run up to this many seeds of each (problem, algorithm) cell together, their
+            populations evaluated in one call per generation (:mod:`.lockstep`; the same records
+            as separate runs, timings shared). Local workers only.
         """
         workers = int(workers)
         if workers < 1:
@@ -497,6 +501,10 @@ class Campaign:
                 pass
             elif client is not None or scheduler is not None:
                 _run_dask(pending, sink, client=client, scheduler=scheduler)
+            elif lockstep > 1:
+                from .lockstep import run_cells
+
+                run_cells(pending, sink, workers, int(lockstep))
             elif workers == 1:
                 for i, spec in enumerate(pending, 1):
                     sink(i, run_one(spec))

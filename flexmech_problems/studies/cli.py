@@ -24,6 +24,9 @@ def build_parser(prog="flexmech campaign") -> argparse.ArgumentParser:
                    help="campaign file, or the name of a built-in preset (paper, quick)")
     p.add_argument("--workers", type=int, default=1, metavar="N",
                    help="local worker processes, one run each (default 1: in this process)")
+    p.add_argument("--lockstep", type=int, default=1, metavar="K",
+                   help="run up to K seeds of each (problem, algorithm) cell together, one evaluation call per "
+                        "generation (same results; default 1: each run alone; local workers only)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on a Dask distributed cluster, e.g. tcp://10.0.0.1:8786 (overrides --workers)")
     p.add_argument("--resume", action="store_true",
@@ -104,6 +107,8 @@ def _campaign_main(argv, prog):
     command = " ".join(shlex.quote(a) for a in prog.split() + argv_list)
     if args.workers < 1:
         return _error(prog, f"--workers must be >= 1; got {args.workers}")
+    if args.lockstep < 1:
+        return _error(prog, f"--lockstep must be >= 1; got {args.lockstep}")
     try:
         campaign = Campaign.load(args.config)
     except CampaignConfigError as exc:
@@ -150,7 +155,7 @@ def _execute(args, prog, campaign, store, report, note, command):
     status = 0
     if not args.report_only:
         res = campaign.run(store, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                           progress=None if args.quiet else _progress, command=command)
+                           progress=None if args.quiet else _progress, command=command, lockstep=args.lockstep)
         print(f"{campaign.name}: {res.n_done} runs done, {res.n_failed} failed, {res.n_skipped} already done, "
               f"{res.n_duplicates} written first by another process; {res.wall_s:.1f} s; store {res.store}")
         status = 0 if res.ok else 1
