@@ -34,7 +34,7 @@ def cells(pending: Sequence[RunSpec], size: int) -> list[list[RunSpec]]:
         d = spec.to_dict()
         d.pop("seed")
         groups.setdefault(repr(sorted(d.items(), key=lambda kv: kv[0])), []).append(spec)
-    out = []
+    out: list[list[RunSpec]] = []
     for members in groups.values():
         out.extend(members[i : i + size] for i in range(0, len(members), max(int(size), 1)))
     return out
@@ -46,30 +46,30 @@ def run_cell(specs: Sequence[RunSpec | dict[str, Any]]) -> list[dict[str, Any]]:
     A cell that fails as a whole (e.g. a problem that cannot be built) falls back to
     :func:`run_one` for each of its runs, which records each failure with its traceback.
     """
-    specs = [RunSpec(**s) if isinstance(s, dict) else s for s in specs]
+    specs_: list[RunSpec] = [RunSpec(**s) if isinstance(s, dict) else s for s in specs]
     from ..algorithms import get_algorithm, run_lockstep
     from ..problems import get_problem
 
-    first = specs[0]
+    first = specs_[0]
     t_start = time.time()
     try:
         t0 = time.perf_counter()
         problem = get_problem(first.problem, **first.problem_options)
         if problem.n_obj != 1:
             raise ValueError(f"{first.problem} has {problem.n_obj} objectives; campaigns need single-objective problems")
-        algorithms = [get_algorithm(s.algorithm, pop_size=s.pop_size, **s.algorithm_options) for s in specs]
-        callbacks = [BestSoFar() for _ in specs]
+        algorithms = [get_algorithm(s.algorithm, pop_size=s.pop_size, **s.algorithm_options) for s in specs_]
+        callbacks = [BestSoFar() for _ in specs_]
         setup_s = time.perf_counter() - t0
         w0, c0 = time.perf_counter(), time.process_time()
-        results = run_lockstep(problem, algorithms, first.termination, [int(s.seed) for s in specs],
+        results = run_lockstep(problem, algorithms, first.termination, [int(s.seed) for s in specs_],
                                callbacks=callbacks, verbose=False, save_history=False)
-        wall = (time.perf_counter() - w0) / len(specs)
-        cpu = (time.process_time() - c0) / len(specs)
+        wall = (time.perf_counter() - w0) / len(specs_)
+        cpu = (time.process_time() - c0) / len(specs_)
     except Exception:  # noqa: BLE001 -- retried run by run, so that each failure is recorded
-        return [run_one(s) for s in specs]
+        return [run_one(s) for s in specs_]
     names = list(getattr(problem, "error_names", ()))
     records = []
-    for spec, res, callback in zip(specs, results, callbacks):
+    for spec, res, callback in zip(specs_, results, callbacks):
         record = {
             "campaign": spec.campaign, "problem": spec.problem, "algorithm": spec.algorithm,
             "seed": int(spec.seed), "budget_hash": spec.budget_hash, "config": spec.config,
