@@ -146,7 +146,12 @@ def four_bar_errors(X, t, targets, normalization="candidate", **options):
     for key in keys:
         j = FUSED_KEYS.index(key)
         cols = _COLUMNS[j]
-        g = np.asarray(targets[key], dtype=float).reshape(n_t, len(cols))
+        g = np.asarray(targets[key], dtype=float)
+        want_shape = (n_t, 2) if len(cols) == 2 else (n_t,)
+        if g.shape != want_shape:
+            raise ValueError(f"targets[{key!r}] must have shape {want_shape} (the time grid's {n_t} points"
+                             f"{', x and y' if len(cols) == 2 else ''}, in m); got {g.shape}")
+        g = g.reshape(n_t, len(cols))
         tgt[list(cols)] = g.T
         want[j] = True
     trange = tgt.max(axis=1) - tgt.min(axis=1)

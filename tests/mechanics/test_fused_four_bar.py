@@ -92,6 +92,8 @@ def test_target_design_has_zero_error_and_bad_input_is_refused():
         four_bar_errors(TARGET[None], None, {"joint_C": ref["joint_C"]})
     with pytest.raises(TypeError, match="omga"):
         four_bar_errors(TARGET[None], None, {}, omga=3.0)
+    with pytest.raises(ValueError, match=r"targets\['coupler_midpoint'\] must have shape \(121, 2\)"):
+        four_bar_errors(TARGET[None], None, {"coupler_midpoint": ref["coupler_midpoint_deflection"]})
     with pytest.raises(ValueError, match="zeta"):
         four_bar_errors(TARGET[None], None, {}, zeta=1.5)
     # an option the kernel does not compute sends the caller to the numpy path
