@@ -39,3 +39,17 @@ def test_cells_group_by_everything_but_the_seed(tmp_path):
     assert sorted(len(g) for g in groups) == [1, 1, 1, 1, 2, 2, 2, 2]
     for g in groups:
         assert len({(s.problem, s.algorithm) for s in g}) == 1
+
+
+def test_command_line_lockstep(tmp_path, capsys):
+    from flexmech_problems.studies import campaign_main
+
+    assert campaign_main(["quick", "--lockstep", "0", "--store", str(tmp_path / "q.db")]) == 2
+    assert "--lockstep must be >= 1; got 0" in capsys.readouterr().err
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[campaign]\nname = "cli-lock"\nproblems = ["slider-crank-velocity"]\nalgorithms = ["SA"]\n'
+                   'seeds = 2\n\n[budget]\npop_size = 6\nn_evals = 36\n')
+    db = tmp_path / "l.db"
+    assert campaign_main([str(cfg), "--store", str(db), "--lockstep", "2", "--no-figures",
+                          "--report", str(tmp_path / "rep")]) == 0
+    assert "2 runs done, 0 failed" in capsys.readouterr().out
