@@ -115,7 +115,7 @@ def _block_matrix_py(src, gm, mb, om2, amat, diag):
 
 
 def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo, has_c, q0, qd0, h,
-                  r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm):
+                  r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):
     # one design's PECE propagation (the recurrences of modal._kernel_py, the coupling from one
     # matrix per link and node); keeps q at the output times and, per link, the elastic
     # transverse inertia sum_i load1_i qdd_i at every step (racc); returns the peak |q| over
@@ -178,8 +178,9 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
                 peak = np.nan
             elif v > peak:
                 peak = v
-        # combine(load1, qdd) per link, in the order of mechanics._link.combine
-        for lk in range(2):
+        # combine(load1, qdd) per link, in the order of mechanics._link.combine (only the pass
+        # whose accelerations correct the axial forces needs it)
+        for lk in range(2 if keep_r else 0):
             o_ = lk * mb
             acc = 0.0
             for i in range(mb):
@@ -396,10 +397,11 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
         if has_c:
             _rates(pc, dpc, h)
         scale = DIVERGENCE_SCALE * min(l3, l4)
+        correct = geo and not unstable  # this pass's accelerations correct the axial forces
         _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
         peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo, has_c, q0,
                           qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1,
-                          cm, cdm)
+                          cm, cdm, correct)
         if geo and not unstable:
             rerun = False
             if not peak <= scale:  # diverges under its axial force: masked, rerun without it
@@ -422,7 +424,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
                 peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
-                                  c0, cd0, c1, cd1, cm, cdm)
+                                  c0, cd0, c1, cd1, cm, cdm, False)
                 if not peak <= scale:  # the correction tipped it over
                     unstable = True
                     rerun = True
@@ -432,7 +434,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
                 peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
-                                  c0, cd0, c1, cd1, cm, cdm)
+                                  c0, cd0, c1, cd1, cm, cdm, False)
         buckles[n] = unstable
         # responses at the output times (kinematics nodes are one ahead: they start at -h)
         dmax0 = 0.0
