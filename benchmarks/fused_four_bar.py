@@ -1,6 +1,6 @@
 """The fused four-bar kernel against the numpy path and a minimal fused loop, on one core.
 
-Run:  python benchmarks/fused_four_bar.py [--repeat 7] [--batch 1000] [--memory 100000]
+Run:  python benchmarks/fused_four_bar.py [--repeat 7] [--batch 1000] [--memory 100000] [--clock cpu]
 
 Prints the machine and, at one batch size, the designs/s of
 
@@ -16,8 +16,9 @@ Prints the machine and, at one batch size, the designs/s of
   three midpoint paths (with the second-order shortening) and both deflections, and the five
   Eq. 24 errors. Its modal weights come from the same numpy ``interval_weights`` call, inside the
   timing. No input checks, no masks, no buckling or finiteness tests: the yardstick of issue 15.
-  It runs the designs of the batch that assemble (as the kernel does; about half of the Table III
-  box is not Grashof), and its designs/s count the whole batch.
+  It runs the designs of the batch that assemble (as the kernel does; about a third of the
+  Table III box is not Grashof), and its designs/s count the whole batch. It is timed in both
+  rounds (paper preset and default model), each ratio against the loop of its own round.
 
 for the paper preset (no geometric stiffness, no rotating-frame term; what ``get_problem``
 uses) and the default full model, with the ratios. ``--memory N`` also evaluates N designs
@@ -29,12 +30,13 @@ from __future__ import annotations
 
 import argparse
 
-from _timing import best_time  # noqa: E402  (pins the thread pools to one thread)
+import _timing  # noqa: E402,F401  (pins the thread pools to one thread)
 
 import os  # noqa: E402
 import platform  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
+import time  # noqa: E402
 
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
@@ -45,7 +47,7 @@ from flexmech_problems.mechanics._fused_four_bar import FUSED_KEYS, four_bar_err
 from flexmech_problems.mechanics.modal import interval_weights  # noqa: E402
 from flexmech_problems.synthesis import normalized_rms  # noqa: E402
 
-from fused import _cpu, _interleaved  # noqa: E402
+from fused import _cpu  # noqa: E402
 
 PAPER = {"n_elements": 2, "geometric_stiffness": False, "rotating_frame": False}
 DEFAULT = {"geometric_stiffness": True, "rotating_frame": True, "initial_state": "quasi-static"}
@@ -188,6 +190,19 @@ def _minimal(x, target, p, omega=26.18, zeta=0.02, rho=2660.0, e_mod=71e9, h_mm=
     return out
 
 
+def _interleaved(runs, n, repeat, clock):
+    """designs/s of each of ``runs``: the best of ``repeat`` rounds, each round timing every
+    callable once in turn (all see the same load), on the wall clock or the process's CPU clock
+    (which a machine shared with other jobs disturbs less: time slices lost to them do not count)."""
+    best = {name: float("inf") for name in runs}
+    for _ in range(repeat):
+        for name, f in runs.items():
+            t0 = clock()
+            f()
+            best[name] = min(best[name], clock() - t0)
+    return {name: n / b for name, b in best.items()}
+
+
 def _memory(n, reference=False):
     """Peak RSS (MB) of a fresh process evaluating n designs through the problem in one call, and
     its RSS before that call."""
@@ -211,16 +226,20 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--batch", type=int, default=1000)
     ap.add_argument("--memory", type=int, default=100000, help="designs for the memory check (0: skip)")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="time on the wall clock or the process's CPU time (on a shared machine)")
     args = ap.parse_args(argv)
+    clock = time.perf_counter if args.clock == "wall" else time.process_time
     n = args.batch
     print(f"{_cpu()}, {os.cpu_count()} logical cores; python {platform.python_version()}, numpy "
-          f"{np.__version__}, numba {numba.__version__}; threads pinned to 1; batch {n}; load average "
-          f"{os.getloadavg()[0]:.1f}")
+          f"{np.__version__}, numba {numba.__version__}; threads pinned to 1; batch {n}; {args.clock} clock; "
+          f"load average {os.getloadavg()[0]:.1f}")
     rng = np.random.default_rng(7)
     rate = {}
+    base = fm.get_problem("four-bar-combined")
+    x = base.xl + (base.xu - base.xl) * rng.random((n, base.n_var))  # the same designs in both rounds
     for label, opts in (("paper preset", {}), ("default model", DEFAULT)):
         p = fm.get_problem("four-bar-combined", **opts)
-        x = p.xl + (p.xu - p.xl) * rng.random((n, p.n_var))
         tgt = {k: p._target_on_grid[k] for k in FUSED_KEYS}
 
         def reference():
@@ -243,7 +262,7 @@ def main(argv=None):
 
         runs = {"reference": reference, "fused": fused, "problem.evaluate": evaluate,
                 "problem.evaluate, reference path": evaluate_reference}
-        if not opts:
+        if True:  # the yardstick in every round, so that each ratio is taken under the same load
             target = np.ascontiguousarray(np.concatenate(
                 [tgt[k].reshape(p.t.size, -1).T for k in FUSED_KEYS]))
             # the loop simulates the designs that assemble, as the kernel does (the box holds
@@ -253,22 +272,23 @@ def main(argv=None):
 
             def minimal():
                 return _minimal(xa, target, p)
-            f = fused()
-            v = f["valid"][ok]
-            dev = np.max(np.abs(minimal()[v] - f["errors"][ok][v]) / np.abs(f["errors"][ok][v]))
-            print(f"minimal loop: largest relative difference of its errors from the fused kernel's {dev:.1e} "
-                  f"({v.sum()} valid designs; {ok.sum()} of {n} assemble)")
+            if not opts:
+                f = fused()
+                v = f["valid"][ok]
+                dev = np.max(np.abs(minimal()[v] - f["errors"][ok][v]) / np.abs(f["errors"][ok][v]))
+                print(f"minimal loop: largest relative difference of its errors from the fused kernel's {dev:.1e} "
+                      f"({v.sum()} valid designs; {ok.sum()} of {n} assemble)")
             runs["minimal loop, one design per iteration"] = minimal
         for g in runs.values():
             g()
-        rate[label] = _interleaved(runs, n, args.repeat)
+        rate[label] = _interleaved(runs, n, args.repeat, clock)
     print(f"{'':40s} {'paper preset':>14s} {'default model':>14s}   (designs/s)")
     for name in rate["paper preset"]:
         cells = [f"{rate[lab][name]:14.0f}" if name in rate[lab] else f"{'':14s}" for lab in rate]
         print(f"{name:40s} {' '.join(cells)}")
-    yard = rate["paper preset"]["minimal loop, one design per iteration"]
-    print("ratios:")
+    print("ratios (each against the minimal loop of the paper preset timed in the same round):")
     for lab, r in rate.items():
+        yard = r["minimal loop, one design per iteration"]
         print(f"  {lab}: fused {r['fused'] / r['reference']:.2f}x faster than the reference; problem.evaluate "
               f"{r['problem.evaluate'] / r['problem.evaluate, reference path']:.2f}x faster than through the "
               f"reference path, takes {r['fused'] / r['problem.evaluate']:.2f}x the time of the fused call and "
