@@ -28,6 +28,7 @@ from pathlib import Path
 from .presets import DEFAULT_STATISTICS, preset_config
 from .._provenance import machine_info
 from .runner import RunSpec, package_versions, run_one  # noqa: F401  (package_versions: re-exported)
+from .runner import WATCHDOG_INTERVAL_S, _watch_parent
 from .store import ResultStore, _opened
 
 from typing import TYPE_CHECKING
@@ -421,7 +422,7 @@ class Campaign:
 
     def run(self, store: StoreLike | None = None, *, workers: int = 1, scheduler: str | None = None,
             client: Any = None, resume: bool = False, progress: Callable[[dict[str, Any]], None] | None = None,
-            command: str | None = None) -> CampaignResult:
+            command: str | None = None, lockstep: int = 1) -> CampaignResult:
         """Run every pending run and write each into ``store`` as it finishes.
 
         Parameters
@@ -441,6 +442,10 @@ class Campaign:
             Called with a dict per finished run (``i``, ``n``, the record).
         command : str, optional
             The command line, recorded in the store's ``sessions`` table.
+        lockstep : int, default 1
+            Above 1, run up to this many seeds of each (problem, algorithm) cell together, their
+            populations evaluated in one call per generation (:mod:`.lockstep`; the same records
+            as separate runs, timings shared). Local workers only.
         """
         workers = int(workers)
         if workers < 1:
@@ -479,6 +484,10 @@ class Campaign:
                 pass
             elif client is not None or scheduler is not None:
                 _run_dask(pending, sink, client=client, scheduler=scheduler)
+            elif lockstep > 1:
+                from .lockstep import run_cells
+
+                run_cells(pending, sink, workers, int(lockstep))
             elif workers == 1:
                 for i, spec in enumerate(pending, 1):
                     sink(i, run_one(spec))
@@ -516,27 +525,6 @@ class Campaign:
         return write_report(self, store, out, command=command, figures=figures)
 
 
-def _watch_parent(parent_pid, interval):
-    """In a worker: exit at once when the parent process is gone (killed, even by SIGKILL).
-
-    A spawned worker blocked on its task pipe would otherwise live forever once its parent is
-    killed. The parent's death shows as a change of ``os.getppid()`` (the orphan is adopted by
-    init or a subreaper): portable to every POSIX system, unlike Linux's PR_SET_PDEATHSIG, whose
-    signal fires when the *thread* that spawned the worker exits, not the process.
-    """
-    import threading
-
-    def watch():
-        while True:
-            if os.getppid() != parent_pid:
-                os._exit(3)
-            time.sleep(interval)
-
-    threading.Thread(target=watch, name="flexmech-parent-watchdog", daemon=True).start()
-
-
-#: seconds between a worker's checks that its parent is alive
-WATCHDOG_INTERVAL_S = 0.5
 
 
 def _run_processes(pending, sink, workers):

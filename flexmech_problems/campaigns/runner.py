@@ -98,6 +98,57 @@ def _iso(t):
     return time.strftime("%Y-%m-%dT%H:%M:%S%z", time.localtime(t))
 
 
+def _base_record(spec: RunSpec) -> dict[str, Any]:
+    """The fields of a run's record known before it runs (shared with the lockstep runner)."""
+    return {
+        "campaign": spec.campaign, "problem": spec.problem, "algorithm": spec.algorithm,
+        "seed": int(spec.seed), "budget_hash": spec.budget_hash, "config": spec.config,
+        "pop_size": int(spec.pop_size), "n_gen_max": spec.n_gen, "n_evals_max": spec.n_evals,
+        "worker": f"{socket.gethostname()}:{os.getpid()}", "versions": package_versions(),
+    }
+
+
+def _result_fields(problem: Any, res: Any, callback: BestSoFar) -> dict[str, Any]:
+    """The fields of a finished run's record: its best design by the feasibility rules, its
+    errors, evaluations and history (shared with the lockstep runner)."""
+    best = callback.best
+    if best is None:  # pragma: no cover - every generation records a best
+        raise RuntimeError("the algorithm finished without evaluating a design")
+    f, cv, x, errors = best.f, best.cv, best.x, best.errors
+    names = list(getattr(problem, "error_names", ()))
+    return {
+        "status": "done", "best_f": f, "best_cv": max(cv, 0.0), "feasible": int(cv <= 0),
+        "best_x": dict(zip(problem.variables, x.tolist())) if getattr(problem, "variables", None) else x.tolist(),
+        "best_errors": None if errors is None else dict(zip(names, errors.tolist())),
+        "n_evals": int(res.algorithm.evaluator.n_eval),
+        "n_gen": callback.n_gen[-1] if callback.n_gen else 0,
+        "history": callback.history(),
+    }
+
+
+def _watch_parent(parent_pid, interval):
+    """In a worker: exit at once when the parent process is gone (killed, even by SIGKILL).
+
+    A spawned worker blocked on its task pipe would otherwise live forever once its parent is
+    killed. The parent's death shows as a change of ``os.getppid()`` (the orphan is adopted by
+    init or a subreaper): portable to every POSIX system, unlike Linux's PR_SET_PDEATHSIG, whose
+    signal fires when the *thread* that spawned the worker exits, not the process.
+    """
+    import threading
+
+    def watch():
+        while True:
+            if os.getppid() != parent_pid:
+                os._exit(3)
+            time.sleep(interval)
+
+    threading.Thread(target=watch, name="flexmech-parent-watchdog", daemon=True).start()
+
+
+#: seconds between a worker's checks that its parent is alive
+WATCHDOG_INTERVAL_S = 0.5
+
+
 def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
     """Run one campaign cell and return its record (never raises).
 
@@ -111,13 +162,7 @@ def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
     from ..algorithms import get_algorithm, minimize_tracked
     from ..problems import get_problem
 
-    cfg = spec.config
-    record = {
-        "campaign": spec.campaign, "problem": spec.problem, "algorithm": spec.algorithm,
-        "seed": int(spec.seed), "budget_hash": spec.budget_hash, "config": cfg,
-        "pop_size": int(spec.pop_size), "n_gen_max": spec.n_gen, "n_evals_max": spec.n_evals,
-        "worker": f"{socket.gethostname()}:{os.getpid()}", "versions": package_versions(),
-    }
+    record = _base_record(spec)
     t_start = time.time()
     record["started_at"] = _iso(t_start)
     try:
@@ -131,19 +176,7 @@ def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
         res, callback = minimize_tracked(problem, algorithm, spec.termination, seed=int(spec.seed))
         record["wall_s"] = time.perf_counter() - w0
         record["cpu_s"] = time.process_time() - c0
-        best = callback.best
-        if best is None:  # pragma: no cover - every generation records a best
-            raise RuntimeError("the algorithm finished without evaluating a design")
-        f, cv, x, errors = best.f, best.cv, best.x, best.errors
-        names = list(getattr(problem, "error_names", ()))
-        record.update({
-            "status": "done", "best_f": f, "best_cv": max(cv, 0.0), "feasible": int(cv <= 0),
-            "best_x": dict(zip(problem.variables, x.tolist())) if getattr(problem, "variables", None) else x.tolist(),
-            "best_errors": None if errors is None else dict(zip(names, errors.tolist())),
-            "n_evals": int(res.algorithm.evaluator.n_eval),
-            "n_gen": callback.n_gen[-1] if callback.n_gen else 0,
-            "history": callback.history(),
-        })
+        record.update(_result_fields(problem, res, callback))
     except Exception:  # noqa: BLE001 -- a run's failure is data, stored with its traceback
         record.update({"status": "failed", "message": traceback.format_exc()})
     record["finished_at"] = _iso(time.time())
