@@ -27,7 +27,7 @@ def available() -> bool:
     return _numba is not None
 
 
-def _coupling_at_py(pc, dpc, gm, n_geo, node, cm, cdm):
+def _coupling_at_py(pc, dpc, gm, n_geo, node, cm, cdm):  # pragma: no mutate block (numba)
     # per link block (coupler, follower) C = sum_j p_j G_j at a grid node, and its rate; each
     # entry summed over j in ascending order (the order of Coupling.matrix): the dense geometric
     # matrices without a branch (so the loop vectorises), the rotating-frame identity (the last
@@ -49,7 +49,7 @@ def _coupling_at_py(pc, dpc, gm, n_geo, node, cm, cdm):
                 cdm[lk, a, a] += dpc[node, lk, n_geo]
 
 
-def _apply2_py(cm, cdm, q, qd, c, cd):
+def _apply2_py(cm, cdm, q, qd, c, cd):  # pragma: no mutate block (numba)
     # c = C q and c' = C' q + C q' on both bending blocks (offsets 0 and mb); zero elsewhere
     for i in range(c.shape[0]):
         c[i] = 0.0
@@ -67,7 +67,7 @@ def _apply2_py(cm, cdm, q, qd, c, cd):
             cd[o + a] = accd
 
 
-def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp):
+def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp):  # pragma: no mutate block (numba)
     # initial state at grid index 1, as mechanics._link.initial_state
     m = q0.shape[0]
     if not quasi:
@@ -97,7 +97,7 @@ def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rh
     _solve(amat, tmp, qd0)
 
 
-def _block_matrix_py(src, gm, mb, om2, amat, diag):
+def _block_matrix_py(src, gm, mb, om2, amat, diag):  # pragma: no mutate block (numba)
     # the coupling (or its rate) at grid index 1 as an (m, m) matrix, as Coupling.matrix
     m = amat.shape[0]
     for i in range(m):
@@ -115,7 +115,7 @@ def _block_matrix_py(src, gm, mb, om2, amat, diag):
 
 
 def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo, has_c, q0, qd0, h,
-                  r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):
+                  r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):  # pragma: no mutate block (numba)
     # one design's PECE propagation (the recurrences of modal._kernel_py, the coupling from one
     # matrix per link and node); keeps q at the output times and, per link, the elastic
     # transverse inertia sum_i load1_i qdd_i at every step (racc); returns the peak |q| over
@@ -195,7 +195,7 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
     return peak
 
 
-def _rates_py(pc, dpc, h):
+def _rates_py(pc, dpc, h):  # pragma: no mutate block (numba)
     # time derivatives as numpy.gradient(edge_order=2) along the grid (mechanics._link.rate)
     n_nodes = pc.shape[0]
     two_h = 2.0 * h
@@ -208,7 +208,7 @@ def _rates_py(pc, dpc, h):
                                         + 1.5 / h * pc[n_nodes - 1, lk, jj])
 
 
-def _fill_geo_py(pc, ncoef, den, geo_on, n_geo):
+def _fill_geo_py(pc, ncoef, den, geo_on, n_geo):  # pragma: no mutate block (numba)
     # the geometric columns of the coupling: N / (rho A L^2), or zero for a link set free of it
     for k in range(pc.shape[0]):
         for lk in range(2):
@@ -216,7 +216,7 @@ def _fill_geo_py(pc, ncoef, den, geo_on, n_geo):
                 pc[k, lk, j] = ncoef[k, lk, j] / den[lk] if geo_on else 0.0
 
 
-def _not_pd_py(kmat):
+def _not_pd_py(kmat):  # pragma: no mutate block (numba)
     # whether a small symmetric matrix is not positive definite (Cholesky), NaN-safe: False if
     # any entry is not finite (as eigvalsh on a masked row gives NaN, and NaN <= 0 is False)
     mb = kmat.shape[0]
@@ -243,7 +243,7 @@ def _not_pd_py(kmat):
 def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea, e_mod, area, hh, geo, n_geo,
                rotating, quasi, d0, wv, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2,
                bload, aload, bmid, amid, shorten, slope, gmat, gm, r, start, n_t, tgt, want, cand, trange,
-               floor, err, dratio, bratio, finite, buckles):
+               floor, err, dratio, bratio, finite, buckles):  # pragma: no mutate block (numba)
     n_nodes = c2.shape[0]
     n_des, m = wv.shape
     mb = bload.shape[1]
@@ -503,10 +503,10 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                         nf += (e_mod[n, lk] * hh[n, lk] * qs[o, ob + i] / length**2) * 0.0
         dratio[n, 0] = np.nan if dnan else dmax0 / l3
         dratio[n, 1] = np.nan if dnan else dmax1 / l4
-        # buckling safety 1 / ratio is infinite (not finite: the simulator masks the design) for
-        # a link never in compression
+        # a link never in compression has buckling ratio 0 (safety +inf): a real value, which the
+        # simulator keeps valid, as here; a NaN ratio is caught by the caller's finiteness test
         finite[n] = (ok and nf == 0.0 and np.isfinite(dratio[n, 0]) and np.isfinite(dratio[n, 1])
-                     and bratio[n, 0] > 0.0 and bratio[n, 1] > 0.0 and np.isfinite(area[n, 0] * area[n, 1]))
+                     and np.isfinite(area[n, 0] * area[n, 1]))
         # Eqs. 24 and 30, as synthesis.error.normalized_rms (x and y terms summed inside the root)
         for j in range(5):
             if not want[j]:
