@@ -34,6 +34,8 @@ from .problems import (
     list_problems,
 )
 from .synthesis import Target, normalized_rms
+from . import suite
+from .suite import benchmark_suite
 
 from ._version import __version__
 
@@ -54,6 +56,7 @@ __all__ = [
     "Target",
     "__version__",
     "algorithms",
+    "benchmark_suite",
     "default_time_grid",
     "get_algorithm",
     "get_material",
@@ -65,4 +68,5 @@ __all__ = [
     "normalized_rms",
     "simulate_four_bar",
     "simulate_slider_crank",
+    "suite",
 ]

@@ -53,6 +53,7 @@ from .modal import propagate_fast
 from .responses import default_time_grid
 from .sections import rod_section
 from .stress import link_mass, link_stress
+from ._tapered import check_rod_thickness, simulate_tapered_chunk
 
 from typing import TYPE_CHECKING
 
@@ -83,6 +84,7 @@ def simulate_slider_crank(
     geometric_stiffness: bool = True,
     rotating_frame: bool = True,
     max_step: float | None = 4e-3,
+    rod_thickness: npt.ArrayLike | None = None,
 ) -> Responses:
     """Simulate flexible slider-cranks for a whole population of designs at once.
 
@@ -120,6 +122,12 @@ def simulate_slider_crank(
     max_step : float
         Largest internal step in s (default 4e-3, the paper's output step; a coarser output grid
         is simulated on a refined grid and sampled).
+    rod_thickness : array_like, shape (N, n_elements) or (n_elements,), optional
+        A tapered (stepped) rod: one in-plane thickness in mm per rod element, from the crank pin
+        to the slider pin, replacing ``X``'s ``h`` (the modes are then computed per design,
+        :mod:`flexmech_problems.mechanics._tapered`). Default None: the uniform rod of ``X``.
+        Supported with ``slider="kinematic"`` and ``geometric_stiffness=False`` (the paper's
+        linear model); ``rod_mass`` is then ``rho L a mean(h_e)``.
 
     Returns
     -------
@@ -170,11 +178,20 @@ def simulate_slider_crank(
         initial_state=initial_state, geometric_stiffness=geometric_stiffness, rotating_frame=rotating_frame,
         max_step=max_step)
     geometric_stiffness = opts[6]
+    if rod_thickness is None:
+        def chunk(i):
+            return _simulate_chunk(xs[i : i + _CHUNK], grid, *opts)
+    else:  # a tapered rod: per-design modes (numpy path only)
+        hs = check_rod_thickness(rod_thickness, xs.shape[0], opts[3], slider=slider,
+                                 geometric_stiffness=geometric_stiffness)
+
+        def chunk(i):
+            return simulate_tapered_chunk(xs[i : i + _CHUNK], hs[i : i + _CHUNK], grid, *opts)
     # a design far outside real mechanisms can overflow (e.g. a crank fast enough for the
     # centripetal softening to exceed the rod's stiffness): its row is masked below as not
     # finite, and the other rows, computed independently, are unaffected
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        parts = [_simulate_chunk(xs[i : i + _CHUNK], grid, *opts) for i in range(0, xs.shape[0], _CHUNK)]
+        parts = [chunk(i) for i in range(0, xs.shape[0], _CHUNK)]
     buckles = np.concatenate([p.pop("_buckles") for p in parts]) & valid
     diverges = np.concatenate([p.pop("_diverges") for p in parts]) & buckles
     assembles = valid
@@ -211,9 +228,14 @@ def _safety(ratio):
 
 
 def _prepare(X, t, *, omega, slider_mass, zeta, n_elements, slider, initial_state, geometric_stiffness,
-             rotating_frame, max_step):
+             rotating_frame, max_step, rod_thickness=None):
     """Checked inputs, internal grid and the rows masked before any simulation (shared with the
     fused kernel, so that both paths refuse and mask exactly the same designs)."""
+    if rod_thickness is not None:
+        # simulate_slider_crank handles a tapered rod itself (and passes None here); the fused
+        # kernel, which reads this signature's options, has no tapered path
+        raise ValueError("rod_thickness (a tapered rod) is simulated by simulate_slider_crank's numpy path "
+                         "only; the fused kernel does not apply to it")
     x, single = as_design_array(X, SLIDER_CRANK_VARIABLES, SLIDER_CRANK_UNITS)
     omega = check_in_range(omega, "omega", "rad/s", *NUMERIC_RANGE["rad/s"])
     m_s = check_positive_scalar(slider_mass, "slider_mass", "kg", allow_zero=True, upper=NUMERIC_RANGE["kg"][1])

@@ -88,6 +88,15 @@ def get_problem(name: str, *, target_section: tuple[float, float] = (1.5, 24.0),
     if name in _DESIGN:
         cls, kind = _DESIGN[name]
         return cls(kind, **overrides)
+    if isinstance(name, str) and name.startswith("suite-"):
+        # the benchmark suite's instances (flexmech_problems.suite, imported lazily: it builds on
+        # this module); fixed problems, cited by name and version, so no overrides
+        from ..suite import get_instance
+
+        inst = get_instance(name)
+        if overrides or target_section != (1.5, 24.0):
+            raise ValueError(f"{name} is a fixed benchmark instance ({inst.id}); it takes no options")
+        return inst.problem
     if name not in _REGISTRY:
         raise ValueError(f"unknown problem {name!r}; choose one of {', '.join(list_problems() + list_design_problems())}")
     cls, args, model = _REGISTRY[name]
