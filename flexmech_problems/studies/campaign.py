@@ -83,7 +83,10 @@ def _canonical_algorithm(name, where):
 
     key = str(name).strip().upper()
     key = ALIASES.get(key, key)
-    single = [n for n in ALGORITHM_NAMES if n not in ("NSGA2", "NSGA3", "MOEAD")]
+    from ..suite import SUITE_ALGORITHMS
+
+    # the paper's seven and the benchmark suite's (pymoo CMA-ES, Optuna's TPE and CMA-ES)
+    single = [n for n in ALGORITHM_NAMES if n not in ("NSGA2", "NSGA3", "MOEAD")] + list(SUITE_ALGORITHMS)
     if key not in single:
         raise CampaignConfigError(f"{where}: unknown or multi-objective algorithm {name!r}; "
                                   f"campaigns take {', '.join(single)}")
@@ -227,6 +230,10 @@ class Campaign:
         if not isinstance(problems, list) or not problems:
             raise CampaignConfigError("[campaign] problems must be a non-empty list of problem names")
         known = [p for p in list_problems() if not p.endswith("-multi")]
+        from ..suite import list_instances
+
+        # the benchmark suite's single-objective instances (docs/suite.md)
+        known += [n for n in list_instances() if n not in list_instances("multi-objective")]
         for p in problems:
             if p not in known:
                 raise CampaignConfigError(f"[campaign] problems: unknown or multi-objective problem {p!r}; "
@@ -349,8 +356,13 @@ class Campaign:
             if problem.n_obj != 1:
                 raise CampaignConfigError(f"[problem_options.{p}]: the options make {problem.n_obj} objectives")
         for a, o in cfg["algorithm_options"].items():
+            from ..suite import SUITE_ALGORITHMS, suite_algorithm
+
             try:
-                get_algorithm(a, pop_size=10, **o)
+                if a in SUITE_ALGORITHMS:
+                    suite_algorithm(a, pop_size=10, **o)
+                else:
+                    get_algorithm(a, pop_size=10, **o)
             except (TypeError, ValueError) as exc:
                 raise CampaignConfigError(f"[algorithm_options.{a}]: {exc}") from None
 

@@ -329,6 +329,16 @@ def write_report(campaign: Campaign, store: ResultStore | str | os.PathLike[str]
         L += [_table(["algorithm"] + entry["columns"], rows), ""]
         L += [f"Agreement: {entry['agree']} of {entry['cells']} cells.", ""]
 
+    from ..suite import is_suite_name
+
+    if any(is_suite_name(p) for p in campaign.problems):  # the benchmark suite's sections
+        from ..suite._report import suite_sections
+
+        lines, suite_stats = suite_sections(records, algorithms=campaign.algorithms, problems=campaign.problems,
+                                            fig_dir=fig_dir if figures else None)
+        L += lines
+        stats = dict(stats, suite=suite_stats)
+
     L += ["## Reproduce", "", "Runs are deterministic given the seed; rerun or extend with", "",
           "```", *dict.fromkeys(s["command"] for s in sessions if s["command"]), "```", ""]
     text = "\n".join(L)

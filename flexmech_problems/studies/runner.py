@@ -163,6 +163,17 @@ class BestSoFar(Callback):
         return {"n_gen": list(self.n_gen), "n_evals": list(self.n_evals), "best_f": list(self.best_f)}
 
 
+def _algorithm(spec):
+    """The run's pymoo algorithm: the paper's seven by ``get_algorithm``, the benchmark suite's
+    (pymoo CMA-ES, Optuna TPE and CMA-ES samplers) by ``suite_algorithm``."""
+    from ..algorithms import get_algorithm
+    from ..suite import SUITE_ALGORITHMS, suite_algorithm
+
+    if spec.algorithm in SUITE_ALGORITHMS:
+        return suite_algorithm(spec.algorithm, pop_size=spec.pop_size, **spec.algorithm_options)
+    return get_algorithm(spec.algorithm, pop_size=spec.pop_size, **spec.algorithm_options)
+
+
 def _iso(t):
     return time.strftime("%Y-%m-%dT%H:%M:%S%z", time.localtime(t))
 
@@ -179,7 +190,6 @@ def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
         spec = RunSpec(**spec)
     from pymoo.optimize import minimize
 
-    from ..algorithms import get_algorithm
     from ..problems import get_problem
 
     cfg = spec.config
@@ -196,7 +206,7 @@ def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:
         problem = get_problem(spec.problem, **spec.problem_options)
         if problem.n_obj != 1:
             raise ValueError(f"{spec.problem} has {problem.n_obj} objectives; campaigns need single-objective problems")
-        algorithm = get_algorithm(spec.algorithm, pop_size=spec.pop_size, **spec.algorithm_options)
+        algorithm = _algorithm(spec)
         callback = BestSoFar()
         record["setup_s"] = time.perf_counter() - t0
         w0, c0 = time.perf_counter(), time.process_time()

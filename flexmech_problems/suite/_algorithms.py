@@ -25,7 +25,7 @@ __all__ = ["SUITE_ALGORITHMS", "OptunaSamplerAlgorithm", "suite_algorithm"]
 
 #: canonical names -> what they are (campaign TOMLs may name them beside the paper's seven)
 SUITE_ALGORITHMS = {
-    "CMAES": "pymoo CMAES (the cma package), restarts off, sigma 0.25 of the box (normalised)",
+    "CMAES": "pymoo CMAES (the cma package), sigma 0.25 of the normalised box, IPOP restarts until the budget ends",
     "TPE": "Optuna TPESampler(multivariate=True, constant_liar=True), batched ask-and-tell",
     "OPTUNA-CMAES": "Optuna CmaEsSampler (the cmaes package), batched ask-and-tell",
 }
@@ -72,7 +72,12 @@ class OptunaSamplerAlgorithm(Algorithm):
         if self.sampler_name == "tpe":
             sampler = optuna.samplers.TPESampler(seed=seed, multivariate=True, constant_liar=True)
         else:
+            import warnings
+
             sampler = optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
+            # CmaEsSampler ignores constraints (it says so once per study): its infeasible trials
+            # still count against the budget, and the best-so-far keeps Deb's rules
+            warnings.filterwarnings("ignore", message="Constraints have been set, but CmaEsSampler")
         self.study = create_problem_study(problem, sampler=sampler)
         self._evaluation = _Evaluation(problem, None)
 
@@ -112,14 +117,16 @@ def suite_algorithm(name: str, *, pop_size: int, **options: Any) -> Algorithm:
     """A suite algorithm by canonical name (:data:`SUITE_ALGORITHMS`), sized by ``pop_size``.
 
     ``"CMAES"``: pymoo's CMA-ES with ``popsize = pop_size`` (one generation costs ``pop_size``
-    evaluations, as the paper's algorithms), initial step 0.25 of the normalised box, no
-    restarts; ``"TPE"``, ``"OPTUNA-CMAES"``: :class:`OptunaSamplerAlgorithm`.
+    evaluations, as the paper's algorithms), initial step 0.25 of the normalised box, restarts
+    with a growing population (IPOP) until the budget is spent; ``"TPE"``, ``"OPTUNA-CMAES"``: :class:`OptunaSamplerAlgorithm`.
     """
     key = str(name).strip().upper()
     if key == "CMAES":
         from pymoo.algorithms.soo.nonconvex.cmaes import CMAES
 
-        opts = {"sigma": 0.25, "restarts": 0}
+        # restarts (IPOP, pymoo's default population increase) so that CMA-ES spends the whole
+        # budget like the others instead of stopping at its own tolerances
+        opts = {"sigma": 0.25, "restarts": 100}
         opts.update(options)
         return CMAES(popsize=int(pop_size), **opts)
     if key == "TPE":
