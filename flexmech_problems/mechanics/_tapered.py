@@ -62,7 +62,7 @@ def check_rod_thickness(rod_thickness, n_rows, n_elements, *, slider, geometric_
     bad = ~(np.isfinite(h) & (h >= 0.05) & (h <= 500.0))
     if bad.any():
         i, j = np.argwhere(bad)[0]
-        raise ValueError(f"rod_thickness[{i}, {j}] = {h[i, j]!r} mm: every element thickness must be finite "
+        raise ValueError(f"rod_thickness[{i}, {j}] = {float(h[i, j])!r} mm: every element thickness must be finite "
                          "and in [0.05, 500] mm")
     return np.ascontiguousarray(h)
 
