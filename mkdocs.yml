@@ -84,6 +84,7 @@ nav:
       - GUI: gui.md
       - Optuna: optuna.md
       - Campaigns: campaigns.md
+      - Benchmark suite: suite.md
       - Notebooks: notebooks.md
       - How to cite: citing.md
       - Versions and deprecations: releases.md

@@ -1,7 +1,8 @@
 """Regenerate the benchmark suite's best-known values: flexmech_problems/data/suite_best_known.json.
 
 For every single-objective instance: DE, PSO (pymoo), AC (ours) at 12,500 evaluations and
-population 50 with seeds 1-3, pymoo's CMA-ES (IPOP restarts) with seeds 1-2, then a local
+population 50 with seeds 1-3, pymoo's CMA-ES (IPOP restarts) with seeds 1-2 (one seed of each on
+the four costly instances, COSTLY), then a local
 polish (scipy SLSQP, the box normalised, constraints kept) of the best design; the best of all is
 stored with its recipe (algorithm, seed, evaluations, polish), the final objective of every run
 (the non-degeneracy table of docs/suite.md reads them) and the package versions. The paper's
@@ -11,7 +12,7 @@ non-dominated feasible front, reference point 1.1 x its nadir and its hypervolum
 
     OPENBLAS_NUM_THREADS=1 nice -n 10 python benchmarks/suite_best_known.py --workers 2
 
-(about 15 minutes of CPU on the 2-core development machine; ``--only NAME`` for one instance).
+(about 5 minutes of CPU on the 2-core development machine; ``--only NAME`` for one instance).
 """
 
 from __future__ import annotations
@@ -25,6 +26,10 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 SEEDS = {"DE": (1, 2, 3), "PSO": (1, 2, 3), "AC": (1, 2, 3), "CMAES": (1, 2)}
+#: the costly instances (1.5-20 s per run on the development machine) get one seed of each: the
+#: compute of the whole script stays near 5 minutes of CPU; the polish does the rest
+COSTLY = ("suite-design-sc-error", "suite-design-sc-lightest", "suite-scalable-taper-8", "suite-scalable-taper-16")
+COSTLY_SEEDS = {"DE": (1,), "PSO": (1,), "AC": (1,), "CMAES": (1,)}
 N_EVALS = 12_500
 POP_SIZE = 50
 MO_SEEDS, MO_EVALS, MO_POP = (1, 2), 10_000, 100
@@ -71,7 +76,10 @@ def main(argv=None):
                  "versions": package_versions(), "date": time.strftime("%Y-%m-%d")})
     single = [i for i in suite if i.n_obj == 1 and i.category != "paper"]
     multi = [i for i in suite if i.n_obj > 1]
-    tasks = [(i.name, a, s) for i in single for a, seeds in SEEDS.items() for s in seeds]
+    tasks = [(i.name, a, s) for i in single for a, seeds in (COSTLY_SEEDS if i.name in COSTLY else SEEDS).items()
+             for s in seeds]
+    # the costly runs first, so that the two workers end together
+    tasks.sort(key=lambda t: t[0] not in COSTLY)
     t0 = time.time()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         runs = list(pool.map(_run, tasks))

@@ -74,6 +74,10 @@ class OptunaSamplerAlgorithm(Algorithm):
         else:
             import warnings
 
+            try:
+                import cmaes  # noqa: F401 -- Optuna imports it only when it first samples
+            except ImportError as err:
+                raise ImportError("OPTUNA-CMAES needs the cmaes package: pip install \"flexmech-problems[suite]\"") from err
             sampler = optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
             # CmaEsSampler ignores constraints (it says so once per study): its infeasible trials
             # still count against the budget, and the best-so-far keeps Deb's rules
