@@ -31,6 +31,7 @@ PUBLIC_MODULES = [
     "flexmech_problems.studies",
     "flexmech_problems.cli",
     "flexmech_problems.data",
+    "flexmech_problems.suite",
 ]
 # names of flexmech_problems.gui that need the optional `gui` extra (Dash) to be imported
 GUI_PAGE = {"Gui", "create_app", "serve"}

@@ -75,7 +75,7 @@ class OptunaSamplerAlgorithm(Algorithm):
             import warnings
 
             try:
-                import cmaes  # noqa: F401 -- Optuna imports it only when it first samples
+                import cmaes  # type: ignore[import-untyped]  # noqa: F401 -- Optuna imports it only when sampling
             except ImportError as err:
                 raise ImportError("OPTUNA-CMAES needs the cmaes package: pip install \"flexmech-problems[suite]\"") from err
             sampler = optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)

@@ -56,6 +56,7 @@ def run_algorithm(problem: Problem, algorithm: str, *, seed: int, n_evals: int, 
     cb = BestSoFar()
     res = minimize(problem, _algorithm(algorithm, pop_size), ("n_eval", int(n_evals)), seed=int(seed),
                    callback=cb, verbose=False)
+    assert cb.best is not None  # every generation records a best
     f, cv, x, _ = cb.best
     feasible = cv <= 0
     return {"algorithm": algorithm, "seed": int(seed), "n_evals": int(res.algorithm.evaluator.n_eval),

@@ -13,13 +13,16 @@ from ._tapered_problem import TaperedRodSynthesis
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from typing import Any
+
     from pymoo.core.problem import Problem
 
 __all__ = ["paper", "design", "noisy", "outside", "model_mismatch", "four_bar_model_mismatch", "tapered",
            "three_errors", "NOISE_SEED", "OUTSIDE_DESIGN", "SC_PAPER"]
 
 #: the paper's slider-crank model (``get_problem``'s): kinematic slider, linear, 2 elements
-SC_PAPER = dict(PAPER_MODEL, slider="kinematic")
+SC_PAPER: dict[str, Any] = dict(PAPER_MODEL, slider="kinematic")
+_FB_PAPER: dict[str, Any] = dict(PAPER_MODEL)
 #: seed of the noisy targets' Gaussian noise (numpy.random.default_rng), one per noise level
 NOISE_SEED = 20261216
 #: a reference design outside Table II's box: crank 90 mm (box 20-80) and a rod so thin
@@ -77,7 +80,7 @@ def four_bar_model_mismatch() -> Problem:
     """The four-bar's combined synthesis against a full-model target (geometric stiffness, the
     rotating-frame term), fitted with the paper's linear model."""
     target = Target.from_design("four-bar", FOUR_BAR_TARGET)
-    return FourBarSynthesis("combined", target=target, **PAPER_MODEL)
+    return FourBarSynthesis("combined", target=target, **_FB_PAPER)
 
 
 def tapered(n_elements: int) -> Problem:

@@ -8,11 +8,9 @@ from pymoo.core.problem import Problem
 from ..problems import SliderCrankSynthesis
 from ..problems.registry import PAPER_MODEL
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from typing import Any
-
     import numpy.typing as npt
 
     from ..mechanics import Responses
@@ -69,7 +67,7 @@ class TaperedRodSynthesis(Problem):
             raise ValueError(f"mass_weight must be finite and >= 0; got {mass_weight!r}")
         self.n_elements = int(n_elements)
         self.mass_weight = mass_weight
-        self.model_options = dict(PAPER_MODEL, slider="kinematic", n_elements=self.n_elements)
+        self.model_options: dict[str, Any] = dict(PAPER_MODEL, slider="kinematic", n_elements=self.n_elements)
         # the synthesis problem holds the target (uniform Table I rod, same model) and Eq. 24
         self.synthesis_problem = SliderCrankSynthesis("combined", **self.model_options)
         self.error_names = self.synthesis_problem.error_names
