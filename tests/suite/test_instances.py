@@ -87,7 +87,9 @@ def test_best_known_designs_evaluate_to_their_values():
         out = inst.problem.evaluate(np.asarray(entry["x"])[None], return_values_of=["F", "G"],
                                     return_as_dictionary=True)
         assert np.all(out["G"] <= 0), inst.name
-        assert float(out["F"][0, 0]) == pytest.approx(entry["f"], rel=1e-12, abs=1e-15), inst.name
+        # 1e-10: the tapered rods' batched linear algebra is batch-independent to rounding only
+        # (docs/suite.md); the stored value was evaluated inside a population
+        assert float(out["F"][0, 0]) == pytest.approx(entry["f"], rel=1e-10, abs=1e-15), inst.name
 
 
 def _cheap():

@@ -36,7 +36,7 @@ def _records(levels):
 
 
 def test_statistics_of_separated_algorithms():
-    levels = {"GOOD": [1e-7, 2e-7, 5e-7], "MID": [1e-3, 2e-3, 5e-3], "BAD": [0.5, 0.6, 0.7]}
+    levels = {"GOOD": [1e-7, 2e-7, 5e-7], "MID": [5e-4, 2e-3, 5e-3], "BAD": [0.5, 0.6, 0.7]}
     s = suite_statistics(_records(levels), algorithms=list(levels), problems=NAMES)
     cell = s["instances"][NAMES[0]]["algorithms"]
     assert cell["GOOD"]["median"] == pytest.approx(2e-7, rel=1e-6)
