@@ -25,7 +25,7 @@ __all__ = ["SUITE_ALGORITHMS", "OptunaSamplerAlgorithm", "suite_algorithm"]
 
 #: canonical names -> what they are (campaign TOMLs may name them beside the paper's seven)
 SUITE_ALGORITHMS = {
-    "CMAES": "pymoo CMAES (the cma package), sigma 0.25 of the normalised box, IPOP restarts until the budget ends",
+    "CMAES": "pymoo CMAES (the cma package), sigma 0.25 of the normalised box, restarts until the budget ends",
     "TPE": "Optuna TPESampler(multivariate=True, constant_liar=True), batched ask-and-tell",
     "OPTUNA-CMAES": "Optuna CmaEsSampler (the cmaes package), batched ask-and-tell",
 }
@@ -122,19 +122,36 @@ def suite_algorithm(name: str, *, pop_size: int, **options: Any) -> Algorithm:
 
     ``"CMAES"``: pymoo's CMA-ES with ``popsize = pop_size`` (one generation costs ``pop_size``
     evaluations, as the paper's algorithms), initial step 0.25 of the normalised box, restarts
-    with a growing population (IPOP) until the budget is spent; ``"TPE"``, ``"OPTUNA-CMAES"``: :class:`OptunaSamplerAlgorithm`.
+    (same population) until the budget is spent, infeasible designs told to cma as ``inf``
+    without changing their stored objective; ``"TPE"``, ``"OPTUNA-CMAES"``: :class:`OptunaSamplerAlgorithm`.
     """
     key = str(name).strip().upper()
     if key == "CMAES":
-        from pymoo.algorithms.soo.nonconvex.cmaes import CMAES
-
-        # restarts (IPOP, pymoo's default population increase) so that CMA-ES spends the whole
-        # budget like the others instead of stopping at its own tolerances
-        opts = {"sigma": 0.25, "restarts": 100}
+        # restarts so that CMA-ES spends the whole budget like the others instead of stopping at
+        # its own tolerances; the population stays pop_size (incpopsize 1: no IPOP doubling),
+        # so that its last generation overshoots the budget by at most pop_size, as the others'
+        opts = {"sigma": 0.25, "restarts": 100, "incpopsize": 1}
         opts.update(options)
-        return CMAES(popsize=int(pop_size), **opts)
+        return _cmaes_class()(popsize=int(pop_size), **opts)
     if key == "TPE":
         return OptunaSamplerAlgorithm("tpe", pop_size=pop_size, **options)
     if key == "OPTUNA-CMAES":
         return OptunaSamplerAlgorithm("cmaes", pop_size=pop_size, **options)
     raise ValueError(f"unknown suite algorithm {name!r}; choose one of {', '.join(SUITE_ALGORITHMS)}")
+
+
+def _cmaes_class():
+    """pymoo's CMAES, except that the objective values it overwrites with ``inf`` for infeasible
+    designs (its way of telling cma about constraints) are restored afterwards: the
+    population then keeps its real objectives, which the best-so-far record and reports read."""
+    from pymoo.algorithms.soo.nonconvex.cmaes import CMAES
+
+    class _CMAES(CMAES):
+        def _advance(self, infills=None, **kwargs):
+            saved = None if infills is None else [ind.F.copy() for ind in infills]
+            super()._advance(infills=infills, **kwargs)
+            if saved is not None:
+                for ind, f in zip(infills, saved):
+                    ind.F[:] = f
+
+    return _CMAES
