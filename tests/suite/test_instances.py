@@ -134,7 +134,7 @@ def test_non_degenerate_at_the_paper_budget():
 
 def test_no_stored_campaign_run_beats_a_best_known_value():
     stats = json.loads((ROOT / "studies" / "suite" / "statistics.json").read_text())["suite"]
-    assert len(stats["instances"]) >= 15
+    assert len(stats["instances"]) >= 14  # studies/suite.toml: every single-objective instance but one
     for name, entry in stats["instances"].items():
         assert entry["f_star"] == pytest.approx(get_instance(name).best_known, rel=1e-12)
         for alg, cell in entry["algorithms"].items():
