@@ -1,7 +1,7 @@
 """Regenerate the benchmark suite's best-known values: flexmech_problems/data/suite_best_known.json.
 
 For every single-objective instance: DE, PSO (pymoo), AC (ours) at 12,500 evaluations and
-population 50 with seeds 1-3, pymoo's CMA-ES (IPOP restarts) with seeds 1-2 (one seed of each on
+population 50 with seeds 1-3, pymoo's CMA-ES (with restarts) with seeds 1-2 (one seed of each on
 the four costly instances, COSTLY), then a local
 polish (scipy SLSQP, the box normalised, constraints kept) of the best design; the best of all is
 stored with its recipe (algorithm, seed, evaluations, polish), the final objective of every run
