@@ -38,6 +38,8 @@ from .problems import (
     list_problems,
 )
 from .synthesis import Target, normalized_rms
+from . import suite
+from .suite import benchmark_suite
 
 from ._version import __version__
 
@@ -60,6 +62,7 @@ __all__ = [
     "Target",
     "__version__",
     "algorithms",
+    "benchmark_suite",
     "default_time_grid",
     "get_algorithm",
     "get_material",
@@ -73,4 +76,5 @@ __all__ = [
     "normalized_rms",
     "simulate_four_bar",
     "simulate_slider_crank",
+    "suite",
 ]

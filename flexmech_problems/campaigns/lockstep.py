@@ -15,7 +15,7 @@ import os
 import time
 import traceback
 
-from .runner import WATCHDOG_INTERVAL_S, BestSoFar, RunSpec, _base_record, _iso, _result_fields, _watch_parent, run_one
+from .runner import WATCHDOG_INTERVAL_S, BestSoFar, RunSpec, _algorithm, _base_record, _iso, _result_fields, _watch_parent, run_one
 
 from typing import TYPE_CHECKING
 
@@ -46,7 +46,7 @@ def run_cell(specs: Sequence[RunSpec | dict[str, Any]]) -> list[dict[str, Any]]:
     :func:`run_one` for each of its runs, which records each failure with its traceback.
     """
     specs_: list[RunSpec] = [RunSpec(**s) if isinstance(s, dict) else s for s in specs]
-    from ..algorithms import get_algorithm, run_lockstep
+    from ..algorithms import run_lockstep
     from ..problems import get_problem
 
     first = specs_[0]
@@ -56,7 +56,7 @@ def run_cell(specs: Sequence[RunSpec | dict[str, Any]]) -> list[dict[str, Any]]:
         problem = get_problem(first.problem, **first.problem_options)
         if problem.n_obj != 1:
             raise ValueError(f"{first.problem} has {problem.n_obj} objectives; campaigns need single-objective problems")
-        algorithms = [get_algorithm(s.algorithm, pop_size=s.pop_size, **s.algorithm_options) for s in specs_]
+        algorithms = [_algorithm(s) for s in specs_]
         callbacks = [BestSoFar() for _ in specs_]
         setup_s = time.perf_counter() - t0
         w0, c0 = time.perf_counter(), time.process_time()

@@ -370,10 +370,25 @@ def _reproduce_section(ctx: ReportContext) -> list[str]:
             "```", *dict.fromkeys(s["command"] for s in ctx.sessions if s["command"]), "```", ""]
 
 
+def _suite_section(ctx: ReportContext) -> list[str]:
+    # the benchmark suite's sections (regret, success rates, runtime ECDF, performance profiles,
+    # Friedman + Holm; docs/suite.md), for a campaign on suite instances; their statistics join
+    # statistics.json under "suite"
+    from ..suite import is_suite_name
+    from .suite_report import suite_sections
+
+    if not any(is_suite_name(p) for p in ctx.campaign.problems):
+        return []
+    lines, suite_stats = suite_sections(ctx.records, algorithms=ctx.campaign.algorithms,
+                                        problems=ctx.campaign.problems, fig_dir=ctx.fig_dir)
+    ctx.stats["suite"] = suite_stats
+    return lines
+
+
 #: the report's sections in order: each builder takes the :class:`ReportContext` and returns its
 #: Markdown lines (a new section is one builder added here)
 REPORT_SECTIONS = (_header_section, _runs_section, _configuration_section, _statistics_section, _paper_section,
-                   _qualitative_section, _reproduce_section)
+                   _qualitative_section, _suite_section, _reproduce_section)
 
 
 def write_report(campaign: Campaign, store: ResultStore | str | os.PathLike[str],

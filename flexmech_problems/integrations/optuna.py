@@ -25,11 +25,14 @@ Examples
 
 from __future__ import annotations
 
+from typing import Any
+
 from ._optuna._batched import optimize_batched
 from ._optuna._benchmark import OptunaProblemBase, get_optuna_problem, optuna_problem_class
 from ._optuna._compat import constraints_func, is_feasible, supports_set_constraint, trial_constraints
 from ._optuna._objective import INFEASIBLE_VALUE, Objective, make_objective
-from ._optuna._space import LOG_RANGE_RATIO, log_scales, params_to_design, search_space
+from ._optuna._objective import _Evaluation
+from ._optuna._space import LOG_RANGE_RATIO, log_scales, params_to_design, search_space, suggest_design
 from ._optuna._study import (
     SAMPLERS,
     FlockLock,
@@ -45,6 +48,7 @@ __all__ = [
     "INFEASIBLE_VALUE",
     "LOG_RANGE_RATIO",
     "Objective",
+    "ProblemEvaluation",
     "OptunaProblem",
     "OptunaProblemBase",
     "SAMPLERS",
@@ -62,9 +66,27 @@ __all__ = [
     "optuna_problem_class",
     "params_to_design",
     "search_space",
+    "suggest_design",
     "supports_set_constraint",
     "trial_constraints",
 ]
+
+
+class ProblemEvaluation(_Evaluation):
+    """What a pymoo problem gives Optuna: variable names, log scales, the batched evaluation of
+    designs (paper units) and the per-trial report of objectives and constraints.
+
+    Parameters
+    ----------
+    problem : pymoo Problem
+        With ``n_var``, ``n_obj``, ``xl``, ``xu`` and ``evaluate`` (e.g. ``fm.get_problem(...)``).
+    log : bool, sequence of str or None
+        Which variables are sampled on a log scale (None: those spanning more than
+        ``LOG_RANGE_RATIO``), as in :func:`search_space`.
+    """
+
+    def __init__(self, problem: Any, log: Any = None) -> None:
+        super().__init__(problem, log)
 
 
 def __getattr__(name):

@@ -255,3 +255,9 @@ def _solve_rows(a, b):
             except np.linalg.LinAlgError:
                 pass
         return out
+
+
+def buckling_safety(ratio):
+    """Buckling safety factor ``1 / ratio`` (+inf for a link never in compression)."""
+    with np.errstate(divide="ignore"):
+        return np.where(ratio > 0, 1.0 / np.maximum(ratio, 1e-300), np.inf)

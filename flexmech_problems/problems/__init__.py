@@ -5,7 +5,15 @@ from ._identifiability import undetermined_summary
 from .examples import conflicting_slider_crank_target
 from .four_bar_design import FourBarDesign
 from .four_bar import FOUR_BAR_TARGET, FourBarMultiObjective, FourBarSynthesis
-from .registry import PAPER_MODEL, get_problem, list_design_problems, list_problems, paper_model, register_problems
+from .registry import (
+    PAPER_MODEL,
+    get_problem,
+    list_design_problems,
+    list_problems,
+    paper_model,
+    register_problem_provider,
+    register_problems,
+)
 from .slider_crank_design import DESIGN_BOUNDS, DESIGN_LIMITS, DESIGN_MODEL, SliderCrankDesign
 from .slider_crank import PAPER_WEIGHTS, SLIDER_CRANK_TARGET, SliderCrankMultiObjective, SliderCrankSynthesis
 
@@ -28,6 +36,7 @@ __all__ = [
     "conflicting_slider_crank_target",
     "get_problem",
     "list_design_problems",
+    "register_problem_provider",
     "list_problems",
     "paper_model",
     "register_problems",

@@ -20,7 +20,24 @@ if TYPE_CHECKING:
 
     from ._base import SynthesisProblem
 
-__all__ = ["get_problem", "list_problems", "list_design_problems", "paper_model", "register_problems", "PAPER_MODEL"]
+__all__ = ["get_problem", "list_problems", "list_design_problems", "paper_model", "register_problems",
+           "register_problem_provider", "PAPER_MODEL"]
+
+#: name prefix -> factory(name, *, overrides, options, target_section) of problems declared by a
+#: package above this one (register_problem_provider)
+_PROVIDERS: dict[str, Any] = {}
+
+
+def register_problem_provider(prefix: str, factory: Any) -> None:
+    """Let :func:`get_problem` build every problem whose name starts with ``prefix`` by calling
+    ``factory(name, *, overrides, options, target_section)``.
+
+    How a package above the problems layer (the benchmark suite, ``"suite-"``) makes its problems
+    reachable by name without this module importing it.
+    """
+    if not isinstance(prefix, str) or not prefix:
+        raise ValueError(f"prefix must be a non-empty string; got {prefix!r}")
+    _PROVIDERS[prefix] = factory
 
 #: The paper's model: two dyads per link, the slider on rigid kinematics (its velocity errors in
 #: Table AII depend on no material parameter), a linear model without geometric stiffness nor the
@@ -114,6 +131,11 @@ def get_problem(name: str, *, target_section: tuple[float, float] = TARGET_SECTI
     if name in _DESIGN:
         cls, kind = _DESIGN[name]
         return cls(kind, **overrides)
+    for prefix, factory in _PROVIDERS.items():
+        if isinstance(name, str) and name.startswith(prefix):
+            # problems another package declares by name (the benchmark suite's "suite-" instances);
+            # it registers itself from above this layer, so this module never imports it
+            return factory(name, overrides=overrides, options=options, target_section=target_section)
     if name not in _REGISTRY:
         raise ValueError(f"unknown problem {name!r}; choose one of {', '.join(list_problems() + list_design_problems())}")
     cls, args, mechanism = _REGISTRY[name]

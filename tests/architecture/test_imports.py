@@ -27,8 +27,9 @@ LAYERS = {
     "integrations": {"mechanics", "synthesis", "problems", "algorithms"},
     "plotting": {"mechanics", "synthesis"},
     "runs": {"mechanics", "synthesis", "problems", "algorithms", "plotting"},
+    "suite": {"mechanics", "synthesis", "problems", "algorithms", "integrations"},
     "studies": {"campaigns"},  # the deprecated old name of campaigns: a forwarding shim
-    "campaigns": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs"},
+    "campaigns": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs", "suite"},
     "gui": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs"},
     "cli": {"mechanics", "synthesis", "problems", "algorithms", "plotting", "runs", "studies", "campaigns", "gui"},
 }

@@ -10,6 +10,9 @@ from ._space import log_scales, search_space, suggest_design, variable_names
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy.typing as npt
     import optuna
     from pymoo.core.problem import Problem
 
@@ -49,7 +52,7 @@ class _Evaluation:
             raise ValueError(f"an error term may not be named {CONSTRAINTS_ATTR!r}")
         self.directions = ["minimize"] * self.n_obj
 
-    def evaluate(self, X):
+    def evaluate(self, X: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``F (N, n_obj)``, ``G (N, n_g)``, ``E (N, n_errors)`` of designs ``X``, all finite."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         n = X.shape[0]
@@ -72,7 +75,8 @@ class _Evaluation:
             E = np.zeros((n, 0))
         return F, G, E
 
-    def report(self, trial, f, g, e):
+    def report(self, trial: optuna.trial.BaseTrial, f: Sequence[float], g: Sequence[float],
+               e: Sequence[float]) -> float | tuple[float, ...]:
         """Record one design's constraints (first) and errors on ``trial``; its objective value(s)."""
         g = [float(v) for v in g]
         if supports_set_constraint(trial):  # Optuna 5: what every sampler reads
@@ -86,7 +90,8 @@ class _Evaluation:
             return float(f[0])
         return tuple(float(v) for v in f)
 
-    def check_study(self, study):
+    def check_study(self, study: optuna.Study) -> None:
+        """Raise ``ValueError`` unless ``study`` minimises every objective of the problem."""
         optuna = import_optuna()
         want = [optuna.study.StudyDirection.MINIMIZE] * self.n_obj
         if list(study.directions) != want:
