@@ -28,7 +28,7 @@ from pathlib import Path
 from .presets import DEFAULT_STATISTICS, preset_config
 from .._provenance import machine_info
 from .runner import RunSpec, package_versions, run_one  # noqa: F401  (package_versions: re-exported)
-from .runner import WATCHDOG_INTERVAL_S, _watch_parent
+from .runner import WATCHDOG_INTERVAL_S, _watch_parent, stop_pool
 from .store import ResultStore, _opened
 
 from typing import TYPE_CHECKING
@@ -553,13 +553,7 @@ def _run_processes(pending, sink, workers):
     except BaseException:
         # an interrupt (Ctrl-C, SIGTERM) or a store error: do not wait for the runs in flight
         # (they are not lost: resume reruns them); stop the workers and leave
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for proc in processes:
-            if proc.is_alive():
-                proc.terminate()
-        for proc in processes:
-            proc.join(timeout=5)
+        stop_pool(pool)
         raise
     else:
         pool.shutdown(wait=True)

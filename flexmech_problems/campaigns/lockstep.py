@@ -15,7 +15,18 @@ import os
 import time
 import traceback
 
-from .runner import WATCHDOG_INTERVAL_S, BestSoFar, RunSpec, _algorithm, _base_record, _iso, _result_fields, _watch_parent, run_one
+from .runner import (
+    WATCHDOG_INTERVAL_S,
+    BestSoFar,
+    RunSpec,
+    _algorithm,
+    _base_record,
+    _iso,
+    _result_fields,
+    _watch_parent,
+    run_one,
+    stop_pool,
+)
 
 from typing import TYPE_CHECKING
 
@@ -107,11 +118,7 @@ def run_cells(pending: Sequence[RunSpec], sink: Any, workers: int, size: int) ->
                 sink(i, record)
     except BaseException:
         # interrupted: finished runs are stored, the others rerun with resume
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for proc in processes:
-            if proc.is_alive():
-                proc.terminate()
+        stop_pool(pool)
         raise
     else:
         pool.shutdown(wait=True)

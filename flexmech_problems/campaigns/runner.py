@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from typing import Any
 
-__all__ = ["BestSoFar", "RunSpec", "budget_hash", "package_versions", "run_one"]
+__all__ = ["BestSoFar", "RunSpec", "budget_hash", "package_versions", "run_one", "stop_pool"]
 
 def package_versions() -> dict:
     """Installed versions of the packages a run depends on (None where absent)."""
@@ -158,6 +158,18 @@ def _watch_parent(parent_pid, interval):
 
 #: seconds between a worker's checks that its parent is alive
 WATCHDOG_INTERVAL_S = 0.5
+
+
+def stop_pool(pool: Any) -> None:
+    """Stop a ``ProcessPoolExecutor`` at once: cancel what has not started, terminate the workers
+    and reap them (an interrupted campaign loses only the runs in flight, which resume reruns)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in processes:
+        if proc.is_alive():
+            proc.terminate()
+    for proc in processes:
+        proc.join(timeout=5)
 
 
 def run_one(spec: RunSpec | dict[str, Any]) -> dict[str, Any]:

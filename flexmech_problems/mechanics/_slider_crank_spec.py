@@ -78,6 +78,9 @@ SLIDER_CRANK = MechanismSpec(
     simulator=simulate_slider_crank,
     options=("omega", "slider_mass", "zeta", "n_elements", "slider", "initial_state", "geometric_stiffness",
              "rotating_frame", "max_step"),
+    # a tapered rod: one thickness (mm) per element, replacing the design's h (the benchmark suite's
+    # scalable instances); None: the uniform rod of the design vector
+    parameters={"rod_thickness": None},
     terms=(
         SynthesisTerm("displacement", "rod_midpoint_deflection", "rod midpoint deflection (Eq. 28)"),
         SynthesisTerm("velocity", "slider_velocity", "slider velocity (Eq. 27)"),

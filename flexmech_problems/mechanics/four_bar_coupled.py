@@ -20,6 +20,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from ._four_bar_outputs import shared_outputs
 from . import beam
 from ._coupled import LoopLink, chord_acceleration, chord_shortening, joint_motion
 from ._link import (
@@ -278,21 +279,7 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         out[f"{name}_mass"] = link_mass(rho[j], area[j], length)
         out[f"{name}_max_stress"] = stress["max_stress"]
         out[f"{name}_stress_amplitude"] = stress["stress_amplitude"]
-    th2 = k["th2"][node]
-    out["crank_midpoint"] = np.stack([tr(0.5 * l2 * np.cos(th2)), tr(0.5 * l2 * np.sin(th2))], axis=-1)
-    out["joint_C"] = np.stack([tr(cx + dcx), tr(cy + dcy)], axis=-1)
-    out["crank_angle"] = tr(np.broadcast_to(th2, bx.shape))
-    freq = w_all.T / (2 * np.pi)
-    out["coupler_bending_frequencies"] = freq[:, :mb]
-    out["follower_bending_frequencies"] = freq[:, mb : 2 * mb]
-    out["coupler_axial_frequencies"] = freq[:, 2 * mb : 2 * mb + ma]
-    out["follower_axial_frequencies"] = freq[:, 2 * mb + ma :]
-    out["coupler_buckling_ratio"], out["follower_buckling_ratio"] = ratios[0][0], ratios[1][0]
-    crank_hz = omega / (2 * np.pi)
-    for name, ratio, f in (("coupler", ratios[0][0], freq[:, 0]), ("follower", ratios[1][0], freq[:, mb])):
-        with np.errstate(divide="ignore"):
-            out[f"{name}_buckling_safety"] = np.where(ratio > 0, 1.0 / np.maximum(ratio, 1e-300), np.inf)
-        out[f"{name}_frequency_ratio"] = f / crank_hz
+    shared_outputs(out, k["th2"][node], l2, tr, cx + dcx, cy + dcy, bx.shape, w_all, mb, ma, ratios, omega)
     out["coupling_passes"] = passes
     out["_buckles"] = unstable
     out["_diverges"] = unstable & ~(ratios[0][1] | ratios[1][1])
