@@ -82,10 +82,12 @@ def list_mechanisms() -> tuple[str, ...]:
 # -- the built-in mechanisms: one line each ----------------------------------------------------
 from ._slider_crank_spec import SLIDER_CRANK  # noqa: E402  (after the registry functions it uses)
 from ._four_bar_spec import FOUR_BAR  # noqa: E402
+from ._six_bar_spec import SIX_BAR_MECHANISM  # noqa: E402
 
 register_mechanism(SLIDER_CRANK)
 register_mechanism(FOUR_BAR)
+register_mechanism(SIX_BAR_MECHANISM)
 
-#: the package's built-in mechanisms (the paper's two); :func:`list_mechanisms` also has those
-#: registered later
+#: the package's built-in mechanisms (the paper's two, then the six-bar); :func:`list_mechanisms`
+#: also has those registered later
 MECHANISMS = tuple(_REGISTRY)

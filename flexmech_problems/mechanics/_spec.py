@@ -35,13 +35,22 @@ class DesignVariable:
     """One design variable: its name, unit (the paper's: mm, kg/m^3, Pa) and paper bounds.
 
     ``bounds`` is ``(low, high)`` in ``unit`` from the paper's Table II/III, or None where the
-    paper gives none (a user's linkage); ``description`` is a short human-readable name.
+    paper gives none (a user's linkage); ``description`` is a short human-readable name;
+    ``kind`` is a linkage variable's kind (``"length"``, ``"coordinate"``, ``"density"``,
+    ``"modulus"``, ``"section"``; empty for the paper's two).
     """
 
     name: str
     unit: str
     bounds: tuple[float, float] | None = None
     description: str = ""
+    kind: str = ""
+
+    @property
+    def signed(self) -> bool:
+        """A coordinate (a ground pivot's x or y, mm): zero or negative allowed, where every
+        other variable must be > 0."""
+        return self.kind == "coordinate"
 
 
 @dataclass(frozen=True)
@@ -112,8 +121,12 @@ class MechanismSpec:
       ``design_error(x) -> str | None``: for one design, the user-facing sentence saying why it
       cannot (None when it can); ``check_box(box)``: raise ``ValueError`` with a one-line fix
       when no design in ``{name: (low, high)}`` can assemble (or do nothing).
-    * ``reference_designs``: named designs in paper units (``"table_I"`` first: the default
-      target), read from package data; ``reference_design(name)`` returns a copy.
+    * ``reference_designs``: named designs in paper units, read from package data; the default
+      target is ``"table_I"`` where there is one (the paper's two), else the first (a linkage's
+      example design); ``reference_design(name)`` returns a copy.
+    * ``margin_names`` and ``margins(X) -> (N, len(margin_names))`` (optional): the assembly
+      conditions as normalised margins, ``<= 0`` where a design meets them (a problem's
+      constraints ``g <= 0``); the paper's two write theirs in their problems instead.
     * ``plot_panels``: the panels of the simulation figure; ``rigid(x, t, omega)``: the
       responses of the rigid mechanism (closed form), ``{key: array}`` in SI, drawn as a
       reference.
@@ -151,6 +164,8 @@ class MechanismSpec:
     reference_designs: Mapping[str, tuple[float, ...]]
     plot_panels: tuple[PlotPanel, ...] = ()
     rigid: Callable[[np.ndarray, np.ndarray, float], dict[str, np.ndarray]] | None = None
+    margin_names: tuple[str, ...] = ()
+    margins: Callable[[np.ndarray], np.ndarray] | None = None
 
     def __post_init__(self) -> None:
         names = self.variable_names
@@ -168,8 +183,8 @@ class MechanismSpec:
         if set(self.weights) != {t.name for t in self.terms}:
             raise ValueError(f"mechanism {self.name!r}: weights {sorted(self.weights)} must name every term "
                              f"{[t.name for t in self.terms]}")
-        if "table_I" not in self.reference_designs:
-            raise ValueError(f"mechanism {self.name!r}: reference_designs needs a 'table_I' entry (the default target)")
+        if not self.reference_designs:
+            raise ValueError(f"mechanism {self.name!r}: reference_designs needs at least one design (the default target)")
         for key, design in self.reference_designs.items():
             if len(design) != len(names):
                 raise ValueError(f"mechanism {self.name!r}: reference design {key!r} has {len(design)} values; "
@@ -208,8 +223,16 @@ class MechanismSpec:
                 return r
         raise KeyError(f"the {self.title} has no response {key!r}; it has {', '.join(r.key for r in self.responses)}")
 
-    def reference_design(self, name: str = "table_I") -> np.ndarray:
-        """A reference design (paper units) as a fresh float array; ``"table_I"`` by default."""
+    @property
+    def default_design_name(self) -> str:
+        """The reference design that is the default target: ``"table_I"`` where the paper gives
+        one, else the first declared."""
+        return "table_I" if "table_I" in self.reference_designs else next(iter(self.reference_designs))
+
+    def reference_design(self, name: str | None = None) -> np.ndarray:
+        """A reference design (paper units) as a fresh float array; the default target
+        (:attr:`default_design_name`: ``"table_I"`` for the paper's two) by default."""
+        name = self.default_design_name if name is None else name
         if name not in self.reference_designs:
             raise ValueError(f"reference design = {name!r}: the {self.title} has {', '.join(self.reference_designs)}")
         return np.array(self.reference_designs[name], dtype=float)

@@ -8,7 +8,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from ..data import paper_tables
-from ..mechanics import SMALL_DEFORMATION, default_time_grid
+from ..mechanics import SMALL_DEFORMATION, default_time_grid, get_mechanism
 from ..mechanics.responses import check_time_grid
 from ..synthesis import NORMALIZATIONS, Target, normalized_rms, responses_of
 
@@ -34,11 +34,15 @@ VALIDITY_CONSTRAINT = "model validity"
 
 
 def check_bounds(names: Sequence[str], units: Sequence[str], defaults: Mapping[str, Sequence[float]],
-                 bounds: Bounds | None) -> tuple[FloatArray, FloatArray]:
-    """Merge user bounds ``{name: (low, high)}`` into the defaults; clear errors when incoherent."""
-    lo = np.array([defaults[n][0] for n in names], dtype=float)
-    hi = np.array([defaults[n][1] for n in names], dtype=float)
+                 bounds: Bounds | None, signed: Sequence[str] = ()) -> tuple[FloatArray, FloatArray]:
+    """Merge user bounds ``{name: (low, high)}`` into the defaults; clear errors when incoherent.
+
+    ``signed`` names the variables (coordinates) whose bounds may be zero or negative; a variable
+    without a default box (a user's linkage) must be given one."""
+    lo = np.array([defaults[n][0] if n in defaults else np.nan for n in names], dtype=float)
+    hi = np.array([defaults[n][1] if n in defaults else np.nan for n in names], dtype=float)
     if bounds is None:
+        _require_box(names, units, lo)
         return lo, hi
     if not isinstance(bounds, dict):
         raise ValueError(f"bounds must be a dict {{name: (low, high)}} with names among {', '.join(names)}")
@@ -51,12 +55,21 @@ def check_bounds(names: Sequence[str], units: Sequence[str], defaults: Mapping[s
             raise ValueError(f"bounds[{name!r}] must be a pair (low, high); got {pair!r}") from None
         j = names.index(name)
         unit = units[j]
-        if not (np.isfinite(low) and np.isfinite(high)) or low <= 0:
-            raise ValueError(f"bounds[{name!r}] = ({low:g}, {high:g}) {unit}: both must be finite and low > 0")
+        if not (np.isfinite(low) and np.isfinite(high)) or (low <= 0 and name not in signed):
+            raise ValueError(f"bounds[{name!r}] = ({low:g}, {high:g}) {unit}: both must be finite"
+                             + ("" if name in signed else " and low > 0"))
         if low >= high:
             raise ValueError(f"bounds[{name!r}] = ({low:g}, {high:g}) {unit}: low must be below high")
         lo[j], hi[j] = low, high
+    _require_box(names, units, lo)
     return lo, hi
+
+
+def _require_box(names, units, lo):
+    missing = [f"{n} [{u}]" for n, u, v in zip(names, units, lo) if np.isnan(v)]
+    if missing:
+        raise ValueError(f"bounds: no box for {', '.join(missing)} (the mechanism declares none); give "
+                         f"bounds={{name: (low, high)}} for them")
 
 
 class SynthesisProblem(Problem):
@@ -85,7 +98,9 @@ class SynthesisProblem(Problem):
 
     def __init__(self, *, terms: Sequence[str], n_obj: int, target: Target | None, bounds: Bounds | None,
                  normalization: str, t: npt.ArrayLike | None, model_options: Mapping[str, Any]) -> None:
-        self.default_bounds = paper_tables()[self.bounds_table]
+        # the paper's Table II/III where the mechanism has one, else the box its spec declares
+        spec = get_mechanism(self.mechanism)
+        self.default_bounds = paper_tables()[self.bounds_table] if self.bounds_table else spec.bounds
         # the buckling constraint (the last one) only exists where the model can see buckling
         self._buckling = bool(model_options.get("geometric_stiffness", True))
         self.constraint_names = (self.constraint_names[: len(self.constraint_names) - (not self._buckling)]
@@ -113,7 +128,8 @@ class SynthesisProblem(Problem):
         self.normalization = normalization
         if normalization == "target":
             self._check_target_moves()
-        xl, xu = check_bounds(self.variables, self.units, self.default_bounds, bounds)
+        xl, xu = check_bounds(self.variables, self.units, self.default_bounds, bounds,
+                              signed=tuple(v.name for v in spec.variables if v.signed))
         super().__init__(n_var=len(self.variables), n_obj=n_obj, n_ieq_constr=len(self.constraint_names),
                          xl=xl, xu=xu)
 

@@ -128,6 +128,14 @@ def scaling_groups(problem):
     if problem.mechanism == "four-bar":
         # the four lengths set the kinematics (omega and the material are fixed options)
         return [group(n, **{n: 1.0}) for n in names]
+    if problem.mechanism != "slider-crank":
+        # a linkage (the six-bar, a user's): with lengths and coordinates only, each sets the
+        # kinematics as the four-bar's do; material or section variables have groups nobody derived
+        spec = getattr(problem, "spec", None)
+        if spec is not None and all(v.kind in ("length", "coordinate") for v in spec.variables):
+            return [group(n, **{n: 1.0}) for n in names]
+        raise ValueError(f"the exact invariant groups of the {problem.mechanism} are not derived (it has "
+                         f"non-length design variables); use identifiability() for the numerical rank")
     opts = problem.model_options
     elastic = opts.get("slider", "elastic") == "elastic"
     geometric = bool(opts.get("geometric_stiffness", True))

@@ -98,7 +98,8 @@ def mechanism_info(mechanism: str) -> dict:
     -------
     dict
         ``variables``, ``units`` (tuples), ``bounds`` (``{name: (low, high)}``), ``table_I``
-        (ndarray, paper units), ``simulate`` (the simulator), ``syntheses`` (accepted
+        (ndarray, paper units: the default target, Table I's design or a linkage's first
+        reference design), ``simulate`` (the simulator), ``syntheses`` (accepted
         ``synthesis`` names), ``responses`` (the response catalogue), ``spec``.
     """
     mechanism = _mechanism(mechanism)
@@ -109,7 +110,7 @@ def mechanism_info(mechanism: str) -> dict:
         "variables": spec.variable_names,
         "units": spec.units,
         "bounds": spec.bounds,
-        "table_I": spec.reference_design("table_I"),
+        "table_I": spec.reference_design(),  # the default target: Table I, or a linkage's first design
         "simulate": spec.simulator,
         "syntheses": tuple(catalog) + ("combined",),
         "responses": catalog,
@@ -257,7 +258,7 @@ def check_box(mechanism: str, bounds: Bounds | None = None) -> tuple[FloatArray,
             raise InputError(f"bounds: unknown design variable {name!r} for the {info['mechanism']}; the variables "
                              f"are {', '.join(names)}")
         unit = units[names.index(name)]
-        if low <= 0:
+        if low <= 0 and not info["spec"].variables[names.index(name)].signed:
             raise InputError(f"bounds {name}={low:g}:{high:g} {unit}: both bounds must be > 0 "
                              f"(lengths, density, modulus and section sizes are positive)")
         if low >= high:

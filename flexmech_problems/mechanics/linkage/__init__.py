@@ -7,6 +7,7 @@ file (:func:`load_linkage`), simulate it with :func:`simulate_linkage`; the six-
 """
 
 from ._kinematics import linkage_assembly, linkage_kinematics
+from ._mechanism import linkage_margins, linkage_mechanism, linkage_terms
 from ._model import KINDS, RRP, RRR, Crank, Ground, Link, Linkage, Variable
 from ._paper import FOUR_BAR_LINKAGE, SLIDER_CRANK_LINKAGE, as_four_bar_responses, as_slider_crank_responses
 from ._run import simulate_linkage
@@ -35,7 +36,10 @@ __all__ = [
     "linkage_assembly",
     "linkage_from_dict",
     "linkage_kinematics",
+    "linkage_margins",
+    "linkage_mechanism",
     "linkage_spec",
+    "linkage_terms",
     "load_linkage",
     "response_table",
     "simulate_linkage",
