@@ -138,7 +138,9 @@ def build_parser() -> argparse.ArgumentParser:
                     f"seconds; the paper's budget is --pop {PAPER_BUDGET[0]} --gens {PAPER_BUDGET[1]}.",
         epilog="example: flexmech synthesize slider-crank --synthesis combined "
                "--algorithms GA,SA,DE,PSO,ICA,ABC,AC --out results")
-    y.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    y.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank, four-bar or six-bar")
+    y.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
+                   help="a linkage of your own, described in a TOML file (docs/linkages.md), instead of MECHANISM")
     y.add_argument("--synthesis", metavar="RESPONSE",
                    help="slider-crank: velocity, acceleration, displacement, combined (Eqs. 26-29); four-bar: "
                         "combined (Eq. 30), crank-path, coupler-path, follower-path, coupler-deflection, "
@@ -155,7 +157,9 @@ def build_parser() -> argparse.ArgumentParser:
                     f"(2-D projections and a 3-D view) and mark the weighted-sum optimum (slider-crank: Eq. 29 "
                     f"weights 0.4/0.3/0.3; four-bar: Eq. 30, 1 each). Default budget --pop {DEFAULT_BUDGET[0]} "
                     f"--gens {DEFAULT_BUDGET[1]}; the paper's is --pop {PAPER_BUDGET[0]} --gens {PAPER_BUDGET[1]}.")
-    p.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank or four-bar")
+    p.add_argument("mechanism", nargs="?", metavar="MECHANISM", help="slider-crank, four-bar or six-bar")
+    p.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
+                   help="a linkage of your own, described in a TOML file (docs/linkages.md), instead of MECHANISM")
     p.add_argument("--algorithm", metavar="NAME", help="NSGA2 (default) or NSGA3")
     p.add_argument("--objectives", metavar="LIST",
                    help="comma-separated error terms (default: all of the mechanism's: slider-crank displacement,"
@@ -257,8 +261,23 @@ def _cmd_simulate(args):
     return 0
 
 
+def _linkage_file(args, settings):
+    """``--mechanism PATH.toml``: register the user's linkage and its problems, name it in ``settings``."""
+    if args.mechanism is not None:
+        raise InputError(f"give either MECHANISM ({args.mechanism}) or --mechanism {args.mechanism_file}, not both")
+    from ..problems import register_linkage
+
+    try:
+        settings["mechanism"] = register_linkage(args.mechanism_file)
+    except (ValueError, OSError) as exc:
+        raise InputError(f"--mechanism {args.mechanism_file}: {exc}") from None
+
+
 def _run_and_write(command, args, runner):
-    config = make_config(command, _settings(args), config_file=args.config)
+    settings = _settings(args)
+    if getattr(args, "mechanism_file", None) is not None:
+        _linkage_file(args, settings)
+    config = make_config(command, settings, config_file=args.config)
     plan_output(config["out"], config["force"])  # refuse now, not after the run
     warnings = target_warnings(config)          # model options, target, box: refused before the header
     print(format_header(config), flush=True)    # what runs, before the progress lines

@@ -1,0 +1,34 @@
+"""``flexmech synthesize --mechanism PATH.toml``: a user's TOML linkage synthesised end to end."""
+
+import json
+from pathlib import Path
+
+import flexmech_problems as fm
+
+from .conftest import run_cli
+
+LINKAGES = Path(__file__).resolve().parents[2] / "studies" / "linkages"
+
+
+def test_synthesize_a_user_toml_linkage_end_to_end(tmp_path):
+    out = tmp_path / "run"
+    rc, stdout, err = run_cli("synthesize", "--mechanism", LINKAGES / "four_bar_slider.toml", "--algorithms", "DE",
+                              "--pop", "6", "--gens", "2", "--out", out, "--quiet")
+    assert rc == 0, err
+    assert "four-bar-slider-combined (DE)" in stdout and "joint_s_path error" in stdout
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["config"]["mechanism"] == "four-bar-slider"
+    names = [v["name"] for v in doc["problem"]["variables"]]
+    assert names == ["l1", "l2", "l3", "l4", "l5"]
+    assert "model validity" in doc["problem"]["constraint_names"]
+    assert (out / "figures" / "joint_s_path.png").is_file()
+    # registered by the command: the problems are there for the library too
+    assert "four-bar-slider-combined" in fm.list_problems(everything=True)
+
+
+def test_a_linkage_file_may_not_replace_a_built_in_mechanism(tmp_path):
+    rc, stdout, err = run_cli("synthesize", "--mechanism", LINKAGES / "six_bar.toml", "--algorithms", "DE",
+                              "--pop", "6", "--gens", "1", "--out", tmp_path / "x")
+    assert rc == 2 and "'six-bar' is a registered mechanism already; rename the linkage" in err
+    rc, stdout, err = run_cli("pareto", "six-bar", "--mechanism", LINKAGES / "four_bar_slider.toml")
+    assert rc == 2 and "give either MECHANISM (six-bar) or --mechanism" in err
