@@ -17,8 +17,9 @@ LINKAGES = ROOT / "studies" / "linkages"
 
 def test_six_bar_file_is_the_six_bar():
     lk = load_linkage(LINKAGES / "six_bar.toml")
-    assert lk.variables == SIX_BAR.variables or [v.name for v in lk.variables] == list(SIX_BAR.variable_names)
+    assert [(v.name, v.kind, v.bounds) for v in lk.variables] == [(v.name, v.kind, v.bounds) for v in SIX_BAR.variables]
     assert lk.dyads == SIX_BAR.dyads and lk.crank == SIX_BAR.crank and lk.grounds == SIX_BAR.grounds
+    assert lk.joint_shortening and lk.reference_designs == SIX_BAR.reference_designs
     a, b = simulate_linkage(lk, EXAMPLE), simulate_linkage(SIX_BAR, EXAMPLE)
     for k in ("joint_E", "link6_midpoint_deflection", "coupler_axial_force"):
         np.testing.assert_array_equal(a[k], b[k])
@@ -100,7 +101,9 @@ def test_cli_simulates_a_user_toml_linkage_end_to_end(tmp_path):
     assert rc == 0, err
     assert "four-bar-slider" in stdout and "valid: yes" in stdout and "slider_link_midpoint_deflection" in stdout
     doc = json.loads((out / "results.json").read_text())
-    assert doc["design"]["l5"] == 320.0 and doc["model_options"] == {"n_elements": 4} and doc["valid"]
+    # the command line's default model is the paper's, as for the built-in mechanisms
+    assert doc["model"] == "paper" and doc["model_options"]["geometric_stiffness"] is False
+    assert doc["design"]["l5"] == 320.0 and doc["model_options"]["n_elements"] == 4 and doc["valid"]
     header = (out / "responses.csv").read_text().splitlines()[0].split(",")
     assert header[0] == "t [s]" and "S_velocity [m/s]" in header and "joint_S_x [m]" in header
     rows = (out / "responses.csv").read_text().splitlines()
@@ -120,8 +123,47 @@ def test_cli_bad_designs(argv, words):
         assert rc == 2 and words in err and len(err.strip().splitlines()) == 1
 
 
+def test_cli_full_model_and_comma_separated_design():
+    rc, stdout, err = run_cli("simulate", "--mechanism", LINKAGES / "six_bar.toml", "--model", "full",
+                              "--design", "285,100,250,250,230,240,100,400")
+    assert rc == 0, err
+    assert "model: full (defaults)" in stdout and "l5 = 230 mm" in stdout and "link6_bending_frequencies" in stdout
+
+
 def test_cli_bad_file(tmp_path):
     p = tmp_path / "l.toml"
     p.write_text('name = "x"\n')
     rc, _, err = run_cli("simulate", "--mechanism", p)
     assert rc == 2 and "the key 'variables' is missing" in err
+
+
+@pytest.mark.parametrize("slider", ["kinematic", "elastic"])
+def test_user_linkage_rigid_limit_against_closed_form(slider):
+    # E x 1e6 (the follower is rigid already): the slider rides on the circle intersection of
+    # the four-bar and a link of length l5 from C to the guide y = 350 mm, written here apart
+    from flexmech_problems.mechanics import ImplausibleInputWarning
+
+    lk = load_linkage(LINKAGES / "four_bar_slider.toml")
+    x = np.array([285, 100, 250, 250, 300.0])
+    with pytest.warns(ImplausibleInputWarning):
+        r = simulate_linkage(lk, x, E=71e15, slider=slider)
+    assert r.valid, r.reason
+
+    def slider_x(t):
+        l1, l2, l3, l4, l5 = x * 1e-3
+        th = 26.18 * t
+        b = l2 * np.stack([np.cos(th), np.sin(th)], -1)
+        d = np.array([l1, 0.0]) - b
+        dist = np.linalg.norm(d, axis=-1)[:, None]
+        u = d / dist
+        xa = (dist**2 + l3**2 - l4**2) / (2 * dist)
+        c = b + xa * u + np.sqrt(l3**2 - xa**2) * np.stack([-u[:, 1], u[:, 0]], -1)
+        return c[:, 0] + np.sqrt(l5**2 - (0.35 - c[:, 1]) ** 2)
+
+    t, h = r["t"], 1e-5
+    pos = slider_x(t)
+    vel = (slider_x(t + h) - slider_x(t - h)) / (2 * h)
+    acc = (slider_x(t + h) - 2 * pos + slider_x(t - h)) / h**2
+    assert np.abs(r["S_position"] - pos).max() < 1e-6 * np.ptp(pos)
+    assert np.abs(r["S_velocity"] - vel).max() < 1e-6 * np.ptp(vel)
+    assert np.abs(r["S_acceleration"] - acc).max() < 1e-4 * np.ptp(acc)  # the difference quotient's error
