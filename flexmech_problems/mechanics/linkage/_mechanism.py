@@ -94,8 +94,8 @@ def linkage_mechanism(linkage: Linkage, *, name: str | None = None, title: str |
         to the linkage (e.g. :func:`simulate_six_bar`, whose ``joint_shortening`` is on).
     parameters : dict, optional
         The simulator's own keywords with their defaults (default: ``rho, E, h, a`` =
-        2660 kg/m^3, 71e9 Pa, 1.5 mm, 24 mm, ``joint_shortening`` False, ``link_properties``
-        None, :func:`simulate_linkage`'s).
+        2660 kg/m^3, 71e9 Pa, 1.5 mm, 24 mm, ``joint_shortening`` the linkage's own,
+        ``link_properties`` None, :func:`simulate_linkage`'s).
 
     Returns
     -------
@@ -145,7 +145,8 @@ def linkage_mechanism(linkage: Linkage, *, name: str | None = None, title: str |
         def simulator(X, t=None, **keywords):
             return simulate_linkage(linkage, X, t, **keywords)
         simulator.__doc__ = f"simulate_linkage bound to the linkage {linkage.name!r} (designs in paper units)."
-    params = {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0, "joint_shortening": False, "link_properties": None}
+    params = {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0, "joint_shortening": linkage.joint_shortening,
+              "link_properties": None}
     params.update(parameters or {})
     title = title or name
 
