@@ -14,8 +14,7 @@ import warnings
 import numpy as np
 
 from ..mechanics.linkage import linkage_spec, load_linkage
-from ..runs._config import DEFAULT_MODEL, InputError
-from ..runs._outdir import atomic_directory, plan_output
+from ..runs import DEFAULT_MODEL, InputError, atomic_directory, plan_output
 
 __all__ = ["simulate_linkage_file"]
 

@@ -77,10 +77,19 @@ def _read_series(directory, rel):
 
 
 # -- descriptions -----------------------------------------------------------------------------
+def _default_design_text(mechanism):
+    """``"Table I design"`` for the paper's two; a linkage's default is its first reference design."""
+    try:
+        name = get_mechanism(mechanism).default_design_name
+    except ValueError:  # a user's linkage not registered in this process
+        return "default design"
+    return "Table I design" if name == "table_I" else f"{name} design"
+
+
 def _target_label(doc):
     tg = doc["problem"]["target"]
     if tg["source"] == "paper":
-        return "target (Table I design)"
+        return f"target ({_default_design_text(doc['config']['mechanism'])})"
     if tg["source"] == "design":
         return "target (design)"
     return f"target ({Path(tg['file']).name})"
@@ -204,7 +213,8 @@ def format_header(config: Mapping[str, Any]) -> str:
         what = f"{mech}-multi ({algos}; objectives {', '.join(config['objectives'])})"
     tg = config["target"]
     target = (f"target ({Path(tg['file']).name})" if tg.get("file")
-              else "target (design)" if tg.get("design") is not None else "target (Table I design)")
+              else "target (design)" if tg.get("design") is not None
+              else f"target ({_default_design_text(config['mechanism'])})")
     budget = _budget_text({"pop_size": config["pop"], "n_gen": config["gens"],
                            "n_evals": config["pop"] * config["gens"]})
     return f"flexmech {cmd}: {what}, {budget}, seed {config['seed']}, {model}; {target}"

@@ -136,3 +136,13 @@ def test_a_tiny_de_run_improves_on_its_first_generation(combined):
     again, best2 = fm.algorithms.minimize_tracked(fm.get_problem("six-bar-combined"),
                                                   fm.get_algorithm("DE", pop_size=12), ("n_gen", 6), seed=3)
     assert best2.best_f == best.best_f  # one seed, one run
+
+
+def test_the_full_model_adds_the_buckling_constraint():
+    p = fm.get_problem("six-bar-combined", options=fm.ModelOptions.preset("full"))
+    assert p.constraint_names[-2:] == ("link buckling", "model validity")
+    assert p.model_options["geometric_stiffness"] is True
+    G = p.evaluate(EXAMPLE[None, :], return_values_of=["G"])[0]
+    r = p.responses(EXAMPLE)
+    worst = max(float(r[f"{k}_buckling_ratio"]) for k in ("coupler", "follower", "link5", "link6"))
+    assert G[-2] == pytest.approx(worst - 1.0) and G[-2] < 0
