@@ -196,7 +196,7 @@ def get_problem(name: str, *, target_section: tuple[float, float] = TARGET_SECTI
     kwargs: dict[str, Any] = dict(model, **args)
     kwargs.update(overrides)
     if "target" not in overrides:
-        problem_keys = {"synthesis", "weights", "bounds", "normalization", "t", "objectives", "target"}
+        problem_keys = {"synthesis", "weights", "bounds", "normalization", "t", "objectives", "target", "mechanism"}
         model_options = {k: v for k, v in kwargs.items() if k not in problem_keys}
         design = spec.reference_design()  # Table I for the paper's two
         names = spec.variable_names

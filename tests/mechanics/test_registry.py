@@ -25,7 +25,7 @@ def test_the_paper_mechanisms_are_registered_with_their_aliases():
         get_mechanism("six-bar-x")
 
 
-@pytest.mark.parametrize("name", ["slider-crank", "four-bar"])
+@pytest.mark.parametrize("name", ["slider-crank", "four-bar", "six-bar"])
 @pytest.mark.parametrize("preset", ["full", "paper"])
 def test_declared_responses_are_what_the_simulator_returns(name, preset):
     spec = get_mechanism(name)
@@ -62,7 +62,7 @@ def test_reference_designs_and_bounds_come_from_the_paper_tables():
     assert fm.PAPER_WEIGHTS == dict(spec.weights)
 
 
-@pytest.mark.parametrize("name", ["slider-crank", "four-bar"])
+@pytest.mark.parametrize("name", ["slider-crank", "four-bar", "six-bar"])
 def test_model_option_defaults_are_the_simulators(name):
     spec = get_mechanism(name)
     sig = inspect.signature(spec.simulator).parameters
@@ -75,7 +75,7 @@ def test_model_option_defaults_are_the_simulators(name):
     assert accepted == set(spec.options) | set(spec.parameters)
 
 
-@pytest.mark.parametrize("name", ["slider-crank", "four-bar"])
+@pytest.mark.parametrize("name", ["slider-crank", "four-bar", "six-bar"])
 def test_options_object_gives_the_keywords_bits(name):
     spec = get_mechanism(name)
     X = np.array([spec.reference_design(), spec.reference_design() * 1.02])
@@ -183,7 +183,10 @@ def test_a_spec_that_breaks_the_contract_is_refused():
         dataclasses.replace(spec, weights={"crank_path": 1.0})
     with pytest.raises(ValueError, match="not ModelOptions fields"):
         dataclasses.replace(spec, options=("zeta", "rho"))
-    with pytest.raises(ValueError, match="table_I"):
-        dataclasses.replace(spec, reference_designs={"other": (1.0, 2.0, 3.0, 4.0)})
+    with pytest.raises(ValueError, match="at least one design"):
+        dataclasses.replace(spec, reference_designs={})
+    # without Table I (a linkage's), the first reference design is the default target
+    other = dataclasses.replace(spec, reference_designs={"other": (1.0, 2.0, 3.0, 4.0), "b": (2.0, 2.0, 3.0, 4.0)})
+    assert other.default_design_name == "other" and other.reference_design().tolist() == [1.0, 2.0, 3.0, 4.0]
     with pytest.raises(ValueError, match="lower case and hyphens"):
         register_mechanism(dataclasses.replace(spec, name="Toy_Bar"))

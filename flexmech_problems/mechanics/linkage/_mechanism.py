@@ -12,10 +12,12 @@ the chosen terms with weight 1 each, as the paper's Eq. (30) does for the four-b
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
+from .._options import ModelOptions, apply_options
 from .._spec import DesignVariable, MechanismSpec, PlotPanel, ResponseInfo, SynthesisTerm
 from ._kinematics import ASSEMBLY_SAMPLES, linkage_kinematics, resolve
 from ._model import RRR, Linkage
@@ -27,6 +29,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterable, Mapping
     from typing import Any
+
+    import numpy.typing as npt
 
     from ..responses import Responses
 
@@ -141,10 +145,7 @@ def linkage_mechanism(linkage: Linkage, *, name: str | None = None, title: str |
                          f"{', '.join(t.name for t in terms)}")
     weights = {t.name: (1.0 if t.name in chosen else 0.0) for t in terms}
     options = _OPTIONS + (("slider",) if linkage.sliders else ())
-    if simulator is None:
-        def simulator(X, t=None, **keywords):
-            return simulate_linkage(linkage, X, t, **keywords)
-        simulator.__doc__ = f"simulate_linkage bound to the linkage {linkage.name!r} (designs in paper units)."
+    sim = _accepting_options(_bound(linkage) if simulator is None else simulator, options, name)
     params = {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0, "joint_shortening": linkage.joint_shortening,
               "link_properties": None}
     params.update(parameters or {})
@@ -185,10 +186,33 @@ def linkage_mechanism(linkage: Linkage, *, name: str | None = None, title: str |
     panels += (PlotPanel(axial, "N", "axial force (tension)"),)
     return MechanismSpec(
         name=name, title=title, aliases=tuple(aliases), variables=variables, responses=responses,
-        simulator=simulator, options=options, parameters=params, terms=terms, weights=weights,
+        simulator=sim, options=options, parameters=params, terms=terms, weights=weights,
         assembles=assembles, design_error=design_error, check_box=check_box,
         reference_designs=dict(linkage.reference_designs), plot_panels=panels, rigid=rigid,
         margin_names=margin_names(linkage), margins=margins)
+
+
+def _bound(linkage):
+    def simulate(X, t=None, **keywords):
+        return simulate_linkage(linkage, X, t, **keywords)
+
+    simulate.__doc__ = f"simulate_linkage bound to the linkage {linkage.name!r} (designs in paper units)."
+    return simulate
+
+
+def _accepting_options(sim, fields, name):
+    """``sim`` taking ``options=ModelOptions(...)`` beside its keywords, as every registered
+    simulator does (the spec's contract); a keyword that disagrees with the object is refused."""
+    defaults = ModelOptions.defaults()
+
+    @functools.wraps(sim)
+    def simulator(X, t=None, *, options=None, **keywords):
+        if options is not None:
+            given = {k: keywords.get(k, defaults[k]) for k in fields}
+            keywords = {**keywords, **apply_options(options, given, f"the {name} simulator")}
+        return sim(X, t, **keywords)
+
+    return simulator
 
 
 def _on_crank(linkage, d):
@@ -214,7 +238,7 @@ def margin_names(linkage: Linkage) -> tuple[str, ...]:
     return tuple(out)
 
 
-def linkage_margins(linkage: Linkage, X) -> np.ndarray:
+def linkage_margins(linkage: Linkage, X: npt.ArrayLike) -> np.ndarray:
     """The assembly conditions of :func:`linkage_assembly` as normalised margins, ``<= 0`` where
     a design meets them over the whole crank turn (constraints ``g <= 0``).
 
