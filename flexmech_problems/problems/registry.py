@@ -112,8 +112,8 @@ def register_linkage(linkage: Linkage | str | os.PathLike[str], **spec_options: 
     >>> name, fm.get_problem(f"{name}-combined").n_var
     ('four-bar-slider', 5)
     """
-    if isinstance(linkage, (str, Path)) or hasattr(linkage, "__fspath__"):
-        linkage = load_linkage(linkage)
+    if not isinstance(linkage, Linkage):
+        linkage = load_linkage(Path(linkage))
     spec = linkage_mechanism(linkage, **spec_options)
     if spec.name in BUILT_IN or (spec.name in list_mechanisms() and spec.name not in _FROM_FILES):
         raise ValueError(f"the linkage's name {spec.name!r} is a registered mechanism already; rename the linkage "

@@ -286,6 +286,7 @@ def linkage_margins(linkage: Linkage, X: npt.ArrayLike) -> np.ndarray:
                     far, near = g + lc, np.abs(g - lc)
                     cols.append((lc - g) / (lc + g))
                 else:
+                    assert kin is not None  # sampled above: this dyad is not on the crank pin
                     (ax_, ay_), (bx_, by_) = kin["joints"][d.first]["p"], kin["joints"][d.second]["p"]
                     dist = np.hypot(bx_ - ax_, by_ - ay_)
                     far, near = dist.max(axis=0), dist.min(axis=0)
@@ -298,6 +299,7 @@ def linkage_margins(linkage: Linkage, X: npt.ArrayLike) -> np.ndarray:
                 if d.first == ck.joint:
                     off = np.abs((pvx - gx) * uy - (pvy - gy) * ux) + lc
                 else:
+                    assert kin is not None  # sampled above
                     ax_, ay_ = kin["joints"][d.first]["p"]
                     off = np.abs((ax_ - gx) * uy - (ay_ - gy) * ux).max(axis=0)
                 cols.append((off - ll) / (ll + lc))
