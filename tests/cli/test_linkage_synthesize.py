@@ -3,9 +3,20 @@
 import json
 from pathlib import Path
 
+import pytest
+
 import flexmech_problems as fm
 
+from .._registries import registries_restored
 from .conftest import run_cli
+
+
+@pytest.fixture(autouse=True)
+def _leave_the_registries_as_found():
+    # the tests here register a user's linkage: the tests after them see the registries unchanged
+    with registries_restored():
+        yield
+
 
 LINKAGES = Path(__file__).resolve().parents[2] / "studies" / "linkages"
 

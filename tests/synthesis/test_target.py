@@ -235,7 +235,7 @@ def test_from_design_stores_the_design_in_float_and_names_bad_mechanisms():
     tg = Target.from_design("four-bar", [285, 100, 250, 250])
     assert tg.design.dtype == np.float64
     np.testing.assert_array_equal(tg.design, [285.0, 100.0, 250.0, 250.0])
-    with pytest.raises(ValueError, match=r"^mechanism must be one of \('slider-crank', 'four-bar'\); got 'crank'$"):
+    with pytest.raises(ValueError, match=r"^mechanism must be one of \('slider-crank', 'four-bar', 'six-bar'\); got 'crank'$"):
         Target.from_design("crank", [1, 2, 3, 4])
 
 
@@ -247,7 +247,7 @@ def test_the_constructor_converts_to_float_and_checks_time_and_responses():
     assert Target.from_design("slider-crank", SC).source == "design"
     v = {"slider_velocity": np.zeros(6)}
     cases = [
-        (("crank", np.arange(6.0), v), r"^mechanism must be one of \('slider-crank', 'four-bar'\); got 'crank'$"),
+        (("crank", np.arange(6.0), v), r"^mechanism must be one of \('slider-crank', 'four-bar', 'six-bar'\); got 'crank'$"),
         (("slider-crank", [0, 1, np.nan, 3, np.inf, 5], v),
          r"^the target's time has a non-finite value at sample 2 \(line 4 of a CSV\)$"),
         (("slider-crank", [0.0, 1.0, 2.0, 2.0, 4.0, 5.0], v),
@@ -282,5 +282,5 @@ def test_response_shapes_and_non_finite_values_are_reported_by_sample():
         Target("four-bar", t, {"coupler_midpoint": np.zeros(8)})
     from flexmech_problems.synthesis import responses_of
 
-    with pytest.raises(ValueError, match=r"^mechanism must be one of \('slider-crank', 'four-bar'\); got 'crank'$"):
+    with pytest.raises(ValueError, match=r"^mechanism must be one of \('slider-crank', 'four-bar', 'six-bar'\); got 'crank'$"):
         responses_of("crank")

@@ -18,6 +18,16 @@ from flexmech_problems.mechanics.linkage import (
 )
 from flexmech_problems.problems import LinkageSynthesis, register_linkage
 
+from ..._registries import registries_restored
+
+
+@pytest.fixture(autouse=True)
+def _leave_the_registries_as_found():
+    # the tests here register a user's linkage: the tests after them see the registries unchanged
+    with registries_restored():
+        yield
+
+
 LINKAGES = Path(__file__).resolve().parents[3] / "studies" / "linkages"
 USER = load_linkage(LINKAGES / "four_bar_slider.toml")
 
