@@ -43,3 +43,16 @@ def test_a_linkage_file_may_not_replace_a_built_in_mechanism(tmp_path):
     assert rc == 2 and "'six-bar' is a registered mechanism already; rename the linkage" in err
     rc, stdout, err = run_cli("pareto", "six-bar", "--mechanism", LINKAGES / "four_bar_slider.toml")
     assert rc == 2 and "give either MECHANISM (six-bar) or --mechanism" in err
+
+
+def test_pareto_on_the_registered_six_bar(tmp_path):
+    out = tmp_path / "front"
+    rc, stdout, err = run_cli("pareto", "six-bar", "--objectives", "joint-e-path,link6-deflection", "--pop", "6",
+                              "--gens", "2", "--out", out, "--quiet")
+    assert rc == 0, err
+    assert "target (example design)" in stdout
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["config"]["mechanism"] == "six-bar" and doc["config"]["objectives"] == ["joint_e_path",
+                                                                                       "link6_deflection"]
+    assert doc["config"]["weights"] == {"joint_e_path": 1.0, "link6_deflection": 1.0}
+    assert any(p.suffix == ".png" for p in (out / "figures").iterdir())
