@@ -22,6 +22,7 @@ import numpy as np
 
 from .._provenance import RUN_PACKAGES, package_versions
 from ..algorithms import BestSoFar, get_algorithm, minimize_tracked
+from ..mechanics import get_mechanism
 from ..plotting import algorithm_color
 from ..problems import get_problem
 from ..problems import undetermined_summary
@@ -386,7 +387,9 @@ def _box_warnings(problem, target_info) -> list:
             out.append(f"{n} = {v:g} {d['unit']} outside [{float(lo):g}, {float(hi):g}]")
     if not out:
         return []
-    what = "the Table I design" if target_info["source"] == "paper" else "the target design"
+    name = get_mechanism(problem.mechanism).default_design_name  # Table I, or a linkage's first design
+    default = "Table I" if name == "table_I" else name
+    what = f"the {default} design" if target_info["source"] == "paper" else "the target design"
     return [f"{what} lies outside the bounds box ({'; '.join(out)}): the target cannot be matched exactly; "
             f"widen --bounds"]
 
