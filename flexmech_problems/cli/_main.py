@@ -193,6 +193,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Regenerate the figures and the report of a results directory from its "
                                    "results.json and data/ (nothing is rerun); the directory is updated atomically.")
     r.add_argument("directory", metavar="DIR")
+    r.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
+                   help="the TOML linkage a run of --mechanism PATH.toml was made with (registered first)")
     r.add_argument("--format", dest="formats", metavar="FMT[,FMT]",
                    help=f"figure formats among {', '.join(FIGURE_FORMATS)} (default: the run's)")
     r.add_argument("--report", metavar="html,md", default="html,md", help="reports to write (default html,md)")
@@ -297,6 +299,13 @@ def _run_and_write(command, args, runner):
 
 
 def _cmd_report(args):
+    if args.mechanism_file is not None:  # a user's linkage: known to this process only once registered
+        from ..problems import register_linkage
+
+        try:
+            register_linkage(args.mechanism_file)
+        except (ValueError, OSError) as exc:
+            raise InputError(f"--mechanism {args.mechanism_file}: {exc}") from None
     formats = parse_choices(args.formats, FIGURE_FORMATS, "--format") if args.formats else None
     report = parse_choices(args.report, REPORT_FORMATS, "--report", allow_empty=True)
     bar = None if args.quiet else ProgressBar(sys.stderr)

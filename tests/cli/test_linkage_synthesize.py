@@ -33,6 +33,11 @@ def test_synthesize_a_user_toml_linkage_end_to_end(tmp_path):
     assert names == ["l1", "l2", "l3", "l4", "l5"]
     assert "model validity" in doc["problem"]["constraint_names"]
     assert (out / "figures" / "joint_s_path.png").is_file()
+    # the report is regenerated with the linkage file named again
+    (out / "report.md").unlink()
+    rc, stdout, err = run_cli("report", out, "--mechanism", LINKAGES / "four_bar_slider.toml", "--quiet")
+    assert rc == 0, err
+    assert "joint_s_path" in (out / "report.md").read_text()
     # registered by the command: the problems are there for the library too
     assert "four-bar-slider-combined" in fm.list_problems(everything=True)
 
