@@ -140,6 +140,8 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="example: flexmech synthesize slider-crank --synthesis combined "
                "--algorithms GA,SA,DE,PSO,ICA,ABC,AC --out results")
     y.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
+    y.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
+                   help="a linkage of your own, described in a TOML file (docs/linkages.md), instead of MECHANISM")
     y.add_argument("--synthesis", metavar="RESPONSE",
                    help="slider-crank: velocity, acceleration, displacement, combined (Eqs. 26-29); four-bar: "
                         "combined (Eq. 30), crank-path, coupler-path, follower-path, coupler-deflection, "
@@ -157,6 +159,8 @@ def build_parser() -> argparse.ArgumentParser:
                     f"weights 0.4/0.3/0.3; four-bar: Eq. 30, 1 each). Default budget --pop {DEFAULT_BUDGET[0]} "
                     f"--gens {DEFAULT_BUDGET[1]}; the paper's is --pop {PAPER_BUDGET[0]} --gens {PAPER_BUDGET[1]}.")
     p.add_argument("mechanism", nargs="?", metavar="MECHANISM", help=" or ".join(list_mechanisms()))  # the registered ones
+    p.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
+                   help="a linkage of your own, described in a TOML file (docs/linkages.md), instead of MECHANISM")
     p.add_argument("--algorithm", metavar="NAME", help="NSGA2 (default) or NSGA3")
     p.add_argument("--objectives", metavar="LIST",
                    help="comma-separated error terms (default: all of the mechanism's: slider-crank displacement,"
@@ -189,6 +193,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Regenerate the figures and the report of a results directory from its "
                                    "results.json and data/ (nothing is rerun); the directory is updated atomically.")
     r.add_argument("directory", metavar="DIR")
+    r.add_argument("--mechanism", metavar="PATH.toml", dest="mechanism_file",
+                   help="the TOML linkage a run of --mechanism PATH.toml was made with (registered first)")
     r.add_argument("--format", dest="formats", metavar="FMT[,FMT]",
                    help=f"figure formats among {', '.join(FIGURE_FORMATS)} (default: the run's)")
     r.add_argument("--report", metavar="html,md", default="html,md", help="reports to write (default html,md)")
@@ -258,8 +264,23 @@ def _cmd_simulate(args):
     return 0
 
 
+def _linkage_file(args, settings):
+    """``--mechanism PATH.toml``: register the user's linkage and its problems, name it in ``settings``."""
+    if args.mechanism is not None:
+        raise InputError(f"give either MECHANISM ({args.mechanism}) or --mechanism {args.mechanism_file}, not both")
+    from ..problems import register_linkage
+
+    try:
+        settings["mechanism"] = register_linkage(args.mechanism_file)
+    except (ValueError, OSError) as exc:
+        raise InputError(f"--mechanism {args.mechanism_file}: {exc}") from None
+
+
 def _run_and_write(command, args, runner):
-    config = make_config(command, _settings(args), config_file=args.config)
+    settings = _settings(args)
+    if getattr(args, "mechanism_file", None) is not None:
+        _linkage_file(args, settings)
+    config = make_config(command, settings, config_file=args.config)
     plan_output(config["out"], config["force"])  # refuse now, not after the run
     warnings = target_warnings(config)          # model options, target, box: refused before the header
     print(format_header(config), flush=True)    # what runs, before the progress lines
@@ -278,6 +299,13 @@ def _run_and_write(command, args, runner):
 
 
 def _cmd_report(args):
+    if args.mechanism_file is not None:  # a user's linkage: known to this process only once registered
+        from ..problems import register_linkage
+
+        try:
+            register_linkage(args.mechanism_file)
+        except (ValueError, OSError) as exc:
+            raise InputError(f"--mechanism {args.mechanism_file}: {exc}") from None
     formats = parse_choices(args.formats, FIGURE_FORMATS, "--format") if args.formats else None
     report = parse_choices(args.report, REPORT_FORMATS, "--report", allow_empty=True)
     bar = None if args.quiet else ProgressBar(sys.stderr)
