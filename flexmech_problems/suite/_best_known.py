@@ -17,11 +17,18 @@ if TYPE_CHECKING:
 
     from pymoo.core.problem import Problem
 
-__all__ = ["REPRODUCE_RTOL", "run_algorithm", "polish", "reproduce", "reference_front", "feasible_best"]
+__all__ = ["REPRODUCE_RTOL", "REPRODUCE_RTOL_SCALABLE", "run_algorithm", "polish", "reproduce", "reference_front", "feasible_best"]
 
 #: a rerun of a recorded recipe must give the stored value to this relative tolerance (the
 #: runs are deterministic; the tolerance covers another machine's floating-point rounding)
 REPRODUCE_RTOL = 1e-9
+
+#: the same for the scalable (tapered-rod) instances: a tapered rod's modes are computed per
+#: design, and their rounding depends on the batch a design is evaluated in (about 1e-11
+#: relative), which 12,500 evaluations and a finite-difference polish amplify to about 2e-8
+#: (measured: suite-scalable-taper-16 gives 0.0332587980 in the regeneration script and
+#: 0.0332587974 in a test process, the same recipe and seed)
+REPRODUCE_RTOL_SCALABLE = 1e-7
 
 
 def _algorithm(name, pop_size):

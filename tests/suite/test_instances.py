@@ -8,7 +8,7 @@ import pytest
 
 import flexmech_problems as fm
 from flexmech_problems.suite import CATEGORIES, best_known_data, get_instance, list_instances
-from flexmech_problems.suite._best_known import REPRODUCE_RTOL, reproduce
+from flexmech_problems.suite._best_known import REPRODUCE_RTOL, REPRODUCE_RTOL_SCALABLE, reproduce
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -114,7 +114,8 @@ def test_best_known_value_is_reproduced_by_its_recipe(name):
 def test_every_best_known_value_is_reproduced(name):
     inst = get_instance(name)
     entry = inst.provenance()
-    assert reproduce(inst.problem, entry["recipe"]) == pytest.approx(entry["f"], rel=REPRODUCE_RTOL)
+    rtol = REPRODUCE_RTOL_SCALABLE if inst.category == "scalable" else REPRODUCE_RTOL
+    assert reproduce(inst.problem, entry["recipe"]) == pytest.approx(entry["f"], rel=rtol)
 
 
 def test_non_degenerate_at_the_paper_budget():
