@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from ..mechanics import Responses
     from ._identifiability import Identifiability
 
-__all__ = ["SynthesisProblem", "INFEASIBLE_ERROR", "VALIDITY_CONSTRAINT", "check_bounds"]
+__all__ = ["SynthesisProblem", "INFEASIBLE_ERROR", "VALIDITY_CONSTRAINT", "check_bounds", "combined_weights"]
 
 #: objective and error value given to designs the engine cannot simulate (they are also
 #: infeasible through ``G``); large against any real error, yet finite.
@@ -66,6 +66,18 @@ def check_bounds(names: Sequence[str], units: Sequence[str], defaults: Mapping[s
         lo[j], hi[j] = low, high
     _require_box(names, units, lo)
     return lo, hi
+
+
+def combined_weights(weights: Mapping[str, float] | None, terms: Sequence[str],
+                     default: Mapping[str, float]) -> dict[str, float]:
+    """The positive weights of a combined synthesis (Eq. 29/30): ``weights`` (or ``default``)
+    checked to map names among ``terms`` to finite values >= 0 with a positive sum; zero
+    weights dropped. ``ValueError`` names the terms and the value given."""
+    w = dict(default) if weights is None else {k: float(v) for k, v in weights.items()}
+    bad = [k for k in w if k not in terms]
+    if bad or any(not np.isfinite(v) or v < 0 for v in w.values()) or sum(w.values()) <= 0:
+        raise ValueError(f"weights must map names among {', '.join(terms)} to finite values >= 0; got {weights!r}")
+    return {k: v for k, v in w.items() if v > 0}
 
 
 def _require_box(names, units, lo):

@@ -7,7 +7,7 @@ import numpy as np
 from ..mechanics import FOUR_BAR_UNITS, FOUR_BAR_VARIABLES, get_mechanism, simulate_four_bar
 from ..mechanics.fused import four_bar_available, four_bar_errors, four_bar_kernel_options
 from ..synthesis import FOUR_BAR_RESPONSES
-from ._base import SynthesisProblem
+from ._base import SynthesisProblem, combined_weights
 
 from typing import TYPE_CHECKING
 
@@ -104,11 +104,7 @@ class FourBarSynthesis(_FourBarBase):
             raise ValueError(f"weights apply to the combined synthesis only; got synthesis={synthesis!r}")
         self.synthesis = synthesis
         if synthesis == "combined":
-            w = {n: 1.0 for n in TERMS} if weights is None else {k: float(v) for k, v in weights.items()}
-            bad = [k for k in w if k not in TERMS]
-            if bad or any(not np.isfinite(v) or v < 0 for v in w.values()) or sum(w.values()) <= 0:
-                raise ValueError(f"weights must map names among {', '.join(TERMS)} to finite values >= 0; got {weights!r}")
-            self.weights = {k: v for k, v in w.items() if v > 0}
+            self.weights = combined_weights(weights, TERMS, {n: 1.0 for n in TERMS})
         else:
             self.weights = {synthesis: 1.0}
         super().__init__(terms=tuple(self.weights), n_obj=1, target=target, bounds=bounds,

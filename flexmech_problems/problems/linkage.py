@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..mechanics import get_mechanism, list_mechanisms
-from ._base import SynthesisProblem
+from ._base import SynthesisProblem, combined_weights
 
 from typing import TYPE_CHECKING
 
@@ -116,12 +116,7 @@ class LinkageSynthesis(_LinkageBase):
             raise ValueError(f"weights apply to the combined synthesis only; got synthesis={synthesis!r}")
         self.synthesis = synthesis
         if synthesis == "combined":
-            w = dict(spec.weights) if weights is None else {k: float(v) for k, v in weights.items()}
-            bad = [k for k in w if k not in terms]
-            if bad or any(not np.isfinite(v) or v < 0 for v in w.values()) or sum(w.values()) <= 0:
-                raise ValueError(f"weights must map names among {', '.join(terms)} to finite values >= 0 with a "
-                                 f"positive sum; got {weights!r}")
-            self.weights = {k: v for k, v in w.items() if v > 0}
+            self.weights = combined_weights(weights, terms, spec.weights)
         else:
             self.weights = {synthesis: 1.0}
         super().__init__(terms=tuple(self.weights), n_obj=1, target=target, bounds=bounds,
