@@ -33,27 +33,10 @@ import inspect
 import numpy as np
 
 from . import beam
-from ._checks import (
-    ELEMENTS_WHY,
-    MAX_ELEMENTS,
-    NUMERIC_RANGE,
-    as_design_array,
-    check_bool,
-    check_choice,
-    check_in_range,
-    check_int,
-    check_positive_scalar,
-    check_time_grid,
-    numeric_range_mask,
-    warn_implausible,
-)
 from ._fused_four_bar_kernel import available, kernel as _kernel
-from ._grid import internal_grid
 from ._link import _D0, too_deformed
-from .four_bar import FOUR_BAR_UNITS, FOUR_BAR_VARIABLES, _TABLE_I, _link_properties, simulate_four_bar
-from .kinematics import four_bar_assembly
+from .four_bar import prepare_inputs, simulate_four_bar
 from .modal import interval_weights
-from .responses import default_time_grid
 from .sections import rod_section
 
 __all__ = ["four_bar_errors", "FUSED_KEYS", "available", "kernel_options"]
@@ -138,7 +121,9 @@ def four_bar_errors(X, t, targets, normalization="candidate", **options):
     bad = [k for k in keys if k not in FUSED_KEYS]
     if bad:
         raise ValueError(f"the fused kernel computes errors of {', '.join(FUSED_KEYS)}; got {bad}")
-    x, grid, t, opts, valid, xs, props = _prepare(X, t, **kw)
+    # the checks and masks of simulate_four_bar, in its order (same messages for the same bad input)
+    x, _single, t, grid, opts, valid, _reason, xs, props = prepare_inputs(X, t, coupling="substructured",
+                                                                       stacklevel=3, **kw)
     omega, zeta, n_el, init, geometric, rotating = opts
     n_t = t.size
     tgt = np.zeros((8, n_t))
@@ -200,37 +185,6 @@ def four_bar_errors(X, t, targets, normalization="candidate", **options):
     return {"valid": valid, "coupler_buckling_ratio": bratio[:, 0], "follower_buckling_ratio": bratio[:, 1],
             "coupler_deflection_ratio": dratio[:, 0], "follower_deflection_ratio": dratio[:, 1],
             "errors": errors}
-
-
-def _prepare(X, t, *, rho, E, h, a, omega, zeta, n_elements, initial_state, geometric_stiffness,
-             rotating_frame, max_step, link_properties):
-    """The checks and masks of :func:`simulate_four_bar` before any simulation, in its order
-    (the same messages for the same bad input)."""
-    x, _single = as_design_array(X, FOUR_BAR_VARIABLES, FOUR_BAR_UNITS)
-    rho = check_in_range(rho, "rho", "kg/m^3", *NUMERIC_RANGE["kg/m^3"])
-    e_mod = check_in_range(E, "E", "Pa", *NUMERIC_RANGE["Pa"])
-    h_mm = check_in_range(h, "h", "mm", *NUMERIC_RANGE["section"])
-    a_mm = check_in_range(a, "a", "mm", *NUMERIC_RANGE["section"])
-    omega = check_in_range(omega, "omega", "rad/s", *NUMERIC_RANGE["rad/s"])
-    zeta = check_positive_scalar(zeta, "zeta", "-", allow_zero=True, upper=1.0)
-    n_el = check_int(n_elements, "n_elements", 2, MAX_ELEMENTS, ELEMENTS_WHY)
-    check_choice(initial_state, "initial_state", ("quasi-static", "undeformed"))
-    geometric_stiffness = check_bool(geometric_stiffness, "geometric_stiffness")
-    rotating_frame = check_bool(rotating_frame, "rotating_frame")
-    max_step = check_positive_scalar(max_step, "max_step", "s")
-    t, dt, n_pre = check_time_grid(default_time_grid() if t is None else t)
-    grid = internal_grid(dt, n_pre, t.size, max_step)
-    warn_implausible(np.column_stack([x, np.broadcast_to([rho, e_mod, h_mm, a_mm], (x.shape[0], 4))]),
-                     FOUR_BAR_VARIABLES + ("rho", "E", "h", "a"), FOUR_BAR_UNITS + ("kg/m^3", "Pa", "mm", "mm"),
-                     stacklevel=4)
-    computable, _ = numeric_range_mask(x, FOUR_BAR_VARIABLES, FOUR_BAR_UNITS)
-    xs = np.where(computable[:, None], x, _TABLE_I)
-    valid, _ = four_bar_assembly(*xs.T)
-    valid &= computable
-    xs[~valid] = _TABLE_I  # placeholder geometry, its results masked
-    props = _link_properties(link_properties, x.shape[0], (rho, e_mod, h_mm, a_mm))
-    opts = (omega, zeta, n_el, initial_state, geometric_stiffness, rotating_frame)
-    return x, grid, t, opts, valid, xs, props
 
 
 def _chunk(x, props, grid, c2, s2, cth, sth, omega, zeta, n_el, init, geometric, rotating, r, start, n_t,

@@ -75,6 +75,48 @@ _TABLE_I = np.array(table_i_design("four-bar"))  # placeholder geometry for mask
 _CHUNK = 128  # designs per pass: keeps the (time, modes, designs) arrays in cache
 
 
+def prepare_inputs(X, t, *, rho, E, h, a, omega, zeta, n_elements, initial_state, coupling, geometric_stiffness,
+                   rotating_frame, max_step, link_properties, stacklevel):
+    """The checks and masks of :func:`simulate_four_bar` before any simulation, in its order (the
+    numpy path and the fused kernel give the same messages for the same bad input).
+
+    Returns ``x`` (N, 4) mm, ``single``, the checked output times ``t`` (s) and internal ``grid``,
+    ``opts = (omega, zeta, n_elements, initial_state, geometric_stiffness, rotating_frame)``,
+    ``valid`` and ``reason`` (N,) (assembly and computability), ``xs`` (the designs with a
+    placeholder geometry where invalid) and ``props`` (N, 2, 4) per-link ``(rho, E, h, a)``.
+    ``stacklevel`` is that of the implausible-input warning as seen from the caller.
+    """
+    x, single = as_design_array(X, FOUR_BAR_VARIABLES, FOUR_BAR_UNITS)
+    rho = check_in_range(rho, "rho", "kg/m^3", *NUMERIC_RANGE["kg/m^3"])
+    e_mod = check_in_range(E, "E", "Pa", *NUMERIC_RANGE["Pa"])
+    h_mm = check_in_range(h, "h", "mm", *NUMERIC_RANGE["section"])
+    a_mm = check_in_range(a, "a", "mm", *NUMERIC_RANGE["section"])
+    omega = check_in_range(omega, "omega", "rad/s", *NUMERIC_RANGE["rad/s"])
+    zeta = check_positive_scalar(zeta, "zeta", "-", allow_zero=True, upper=1.0)
+    n_el = check_int(n_elements, "n_elements", 2, MAX_ELEMENTS, ELEMENTS_WHY)
+    check_choice(initial_state, "initial_state", ("quasi-static", "undeformed"))
+    check_choice(coupling, "coupling", ("substructured", "coupled"))
+    geometric_stiffness = check_bool(geometric_stiffness, "geometric_stiffness")
+    rotating_frame = check_bool(rotating_frame, "rotating_frame")
+    max_step = check_positive_scalar(max_step, "max_step", "s")
+    t, dt, n_pre = check_time_grid(default_time_grid() if t is None else t)
+    grid = internal_grid(dt, n_pre, t.size, max_step)
+    warn_implausible(np.column_stack([x, np.broadcast_to([rho, e_mod, h_mm, a_mm], (x.shape[0], 4))]),
+                     FOUR_BAR_VARIABLES + ("rho", "E", "h", "a"), FOUR_BAR_UNITS + ("kg/m^3", "Pa", "mm", "mm"),
+                     stacklevel=stacklevel + 1)
+
+    # rows the model cannot compute at all are masked and simulated on a placeholder geometry
+    computable, why = numeric_range_mask(x, FOUR_BAR_VARIABLES, FOUR_BAR_UNITS)
+    xs = np.where(computable[:, None], x, _TABLE_I)
+    valid, reason = four_bar_assembly(*xs.T)
+    valid &= computable
+    reason = np.where(computable, reason, why)
+    xs[~valid] = _TABLE_I  # placeholder geometry, overwritten by NaN below
+    props = _link_properties(link_properties, x.shape[0], (rho, e_mod, h_mm, a_mm))
+    opts = (omega, zeta, n_el, initial_state, geometric_stiffness, rotating_frame)
+    return x, single, t, grid, opts, valid, reason, xs, props
+
+
 def simulate_four_bar(
     X: npt.ArrayLike,
     t: npt.ArrayLike | None = None,
@@ -190,34 +232,11 @@ def simulate_four_bar(
             options, dict(omega=omega, zeta=zeta, n_elements=n_elements, initial_state=initial_state,
                           geometric_stiffness=geometric_stiffness, rotating_frame=rotating_frame, max_step=max_step),
             "simulate_four_bar").values()
-    x, single = as_design_array(X, FOUR_BAR_VARIABLES, FOUR_BAR_UNITS)
-    rho = check_in_range(rho, "rho", "kg/m^3", *NUMERIC_RANGE["kg/m^3"])
-    e_mod = check_in_range(E, "E", "Pa", *NUMERIC_RANGE["Pa"])
-    h_mm = check_in_range(h, "h", "mm", *NUMERIC_RANGE["section"])
-    a_mm = check_in_range(a, "a", "mm", *NUMERIC_RANGE["section"])
-    omega = check_in_range(omega, "omega", "rad/s", *NUMERIC_RANGE["rad/s"])
-    zeta = check_positive_scalar(zeta, "zeta", "-", allow_zero=True, upper=1.0)
-    n_el = check_int(n_elements, "n_elements", 2, MAX_ELEMENTS, ELEMENTS_WHY)
-    check_choice(initial_state, "initial_state", ("quasi-static", "undeformed"))
-    check_choice(coupling, "coupling", ("substructured", "coupled"))
-    geometric_stiffness = check_bool(geometric_stiffness, "geometric_stiffness")
-    rotating_frame = check_bool(rotating_frame, "rotating_frame")
-    max_step = check_positive_scalar(max_step, "max_step", "s")
-    t, dt, n_pre = check_time_grid(default_time_grid() if t is None else t)
-    grid = internal_grid(dt, n_pre, t.size, max_step)
-    warn_implausible(np.column_stack([x, np.broadcast_to([rho, e_mod, h_mm, a_mm], (x.shape[0], 4))]),
-                     FOUR_BAR_VARIABLES + ("rho", "E", "h", "a"), FOUR_BAR_UNITS + ("kg/m^3", "Pa", "mm", "mm"))
-
-    # rows the model cannot compute at all are masked and simulated on a placeholder geometry
-    computable, why = numeric_range_mask(x, FOUR_BAR_VARIABLES, FOUR_BAR_UNITS)
-    xs = np.where(computable[:, None], x, _TABLE_I)
-    valid, reason = four_bar_assembly(*xs.T)
-    valid &= computable
-    reason = np.where(computable, reason, why)
-    xs[~valid] = _TABLE_I  # placeholder geometry, overwritten by NaN below
-
-    props = _link_properties(link_properties, x.shape[0], (rho, e_mod, h_mm, a_mm))
-    opts = (omega, zeta, n_el, initial_state, geometric_stiffness, rotating_frame)
+    x, single, t, grid, opts, valid, reason, xs, props = prepare_inputs(
+        X, t, rho=rho, E=E, h=h, a=a, omega=omega, zeta=zeta, n_elements=n_elements, initial_state=initial_state,
+        coupling=coupling, geometric_stiffness=geometric_stiffness, rotating_frame=rotating_frame,
+        max_step=max_step, link_properties=link_properties, stacklevel=3)
+    geometric_stiffness = opts[4]  # the checked flag (a bool)
     # a design far outside real mechanisms can overflow (e.g. a crank fast enough for the
     # centripetal softening to exceed the rod's stiffness): its row is masked below as not
     # finite, and the other rows, computed independently, are unaffected
