@@ -22,14 +22,13 @@ import numpy as np
 
 from ._four_bar_outputs import shared_outputs
 from . import beam
-from ._coupled import LoopLink, chord_acceleration, chord_shortening, joint_motion
+from ._coupled import LoopLink, chord_shortening, joint_motion
+from ._loop_iteration import MAX_PASSES, PASS_TOLERANCE, RELAX_LIMIT, iterate_loop
 from ._link import (
     DIVERGENCE_SCALE,
     at_all_nodes,
     axial_force_coefficients,
-    buckling,
     combine,
-    diverged,
     end_normal_force,
     initial_state,
     link_coupling,
@@ -44,14 +43,6 @@ from .stress import link_mass, link_stress
 
 __all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES", "RELAX_LIMIT"]
 
-#: the fixed-point iteration stops when the joint's acceleration computed from a pass differs
-#: from the one that pass was loaded with by less than this fraction of its peak. The coupling
-#: itself moves the deflections by about 1 % of their range, so what is left of it is ~1e-6
-PASS_TOLERANCE = 1e-4
-#: bound on the Aitken relaxation factor of a pass (a secant step, 1 for plain substitution)
-RELAX_LIMIT = 4.0
-#: propagations at most; a design still changing after them is masked as not converged
-MAX_PASSES = 20
 
 
 def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness, rotating_frame):
@@ -135,6 +126,11 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
             bdd.append(delta_rates[j][1] - short[2])
         return joint_motion(loop, 1, b, bd, bdd)
 
+    def p_of(axial_forces):  # N / (rho A L^2) per link, the propagator's axial-force coefficients
+        return [axial_forces[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
+
+    n_joints = 1
+
     def elongation(nn, j):  # delta = int N / (E A) dx for N = n0 + n1 x_hat + n2 x_hat^2
         return lengths[j] / (e_mod[j] * area[j]) * (nn[:, 0] + nn[:, 1] / 2 + nn[:, 2] / 3)
 
@@ -166,82 +162,14 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
     load (n_nodes, m, N), coupling, frequencies ``omega`` (m, N) and the joint's displacement
     ``d`` (n_nodes, N, 1, 2) (for the energy-balance test).
     """
-    m0 = _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric_stiffness, rotating_frame)
-    n = x.shape[0]
-    load, axial = m0.load, m0.axial
-    ps = [axial[j] / (m0.rho_a[j] * m0.lengths[j] ** 2) for j in range(2)]
-    ratios = [buckling(wb, pl, m0.bb.geometric, check=geometric_stiffness) for wb, pl in zip(m0.omegas_b, ps)]
-    unstable = (ratios[0][1] | ratios[1][1]) if geometric_stiffness else np.zeros(n, bool)
-    q, qd, qdd = m0.solve(load, ps, unstable)
-    if geometric_stiffness:
-        unstable = unstable | diverged(q, m0.scale)
-    passes = np.ones(n, dtype=np.int64)
-    converged = np.zeros(n, dtype=bool)
-    axes = (0, 2, 3)
-    x_in = np.zeros((grid.n_nodes, n, 1, 2))  # the joint accelerations each state was computed with
-    r_prev = np.zeros_like(x_in)
-    relax = np.ones(n)
-    sub, sub_rows = m0, np.arange(n)
-    for it in range(MAX_PASSES):
-        # only the designs still iterating are propagated again: the cost is the passes each
-        # design needs, not those of the slowest design of the batch
-        act = np.flatnonzero(~converged)
-        if act.size != sub_rows.size:
-            sub, sub_rows = _loop_model(x[act], props[act], grid, omega, zeta, n_el, initial_state_kind,
-                                        geometric_stiffness, rotating_frame), act
-        if act.size == n:  # every design still iterates: no gather (a copy along the last axis)
-            q_a, qd_a, qdd_a, axial_a = q, qd, qdd, axial
-        else:
-            sel3 = (slice(None), slice(None), act)
-            q_a, qd_a, qdd_a, axial_a = q[sel3], qd[sel3], qdd[sel3], [a[sel3] for a in axial]
-        qdd_fb = np.where(unstable[act], 0.0, qdd_a)
-        _, _, ddd = sub.joint(q_a, qd_a, qdd_fb, axial_a)
-        ddd = np.where(unstable[act][None, :, None, None] | ~np.isfinite(ddd), 0.0, ddd)
-        residual = ddd - x_in[:, act]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            size = np.abs(residual).max(axis=axes) / np.abs(ddd).max(axis=axes)
-        if it > 0:
-            converged[act] = ~(size > PASS_TOLERANCE) | unstable[act]
-        if converged.all() or it == MAX_PASSES - 1:
-            break
-        # Aitken's dynamic relaxation, per design (the secant of the residual between two passes):
-        # the loop's gain grows as the transmission angle falls, and plain substitution then
-        # converges slowly or not at all
-        if it > 0:
-            dr = residual - r_prev[:, act]
-            with np.errstate(invalid="ignore", divide="ignore"):
-                step = -relax[act] * (r_prev[:, act] * dr).sum(axis=axes) / (dr * dr).sum(axis=axes)
-            relax[act] = np.clip(np.where(np.isfinite(step), step, 1.0), -RELAX_LIMIT, RELAX_LIMIT)
-        r_prev[:, act] = residual
-        go = np.flatnonzero(~converged)  # the designs that take another pass
-        keep = ~converged[act]
-        if go.size != sub_rows.size:
-            sub, sub_rows = _loop_model(x[go], props[go], grid, omega, zeta, n_el, initial_state_kind,
-                                        geometric_stiffness, rotating_frame), go
-        x_next = x_in[:, act][:, keep] + relax[go][None, :, None, None] * residual[:, keep]
-        extra = [chord_acceleration(lk, x_next) for lk in sub.loop]
-        load, axial_new = sub.assemble(extra, qdd_fb[..., keep] if geometric_stiffness else None)
-        ps = [axial_new[j] / (sub.rho_a[j] * sub.lengths[j] ** 2) for j in range(2)]
-        new = sub.solve(load, ps, unstable[go])
-        if geometric_stiffness:
-            tipped = diverged(new[0], sub.scale) & ~unstable[go]
-            if tipped.any():  # designs the coupling tipped over: masked, rerun without their axial force
-                unstable[go] = unstable[go] | tipped
-                new = sub.solve(load, ps, unstable[go])
-        # a design that has converged keeps the state it converged with, so that it evaluates the
-        # same in any batch
-        if go.size == n:
-            (q, qd, qdd), axial = new, list(axial_new)
-        else:
-            for full, upd in zip((q, qd, qdd), new):
-                full[:, :, go] = upd
-            for full, upd in zip(axial, axial_new):
-                full[:, :, go] = upd
-        x_in[:, go] = x_next
-        passes[go] += 1
-    d, _, _ = m0.joint(q, qd, np.where(unstable, 0.0, qdd), axial)
+    def build(rows):
+        return _loop_model(x[rows], props[rows], grid, omega, zeta, n_el, initial_state_kind,
+                           geometric_stiffness, rotating_frame)
+
+    fp = iterate_loop(build, x.shape[0], grid.n_nodes, geometric_stiffness)
+    m0, q, axial, d, unstable, ratios = fp.model, fp.q, fp.axial, fp.d, fp.unstable, fp.ratios
     if diagnostics is not None:
-        diagnostics.update(sub.last, q=q, qd=qd, qdd=qdd, omega=m0.w_all, d=d)
+        diagnostics.update(fp.last, q=q, qd=fp.qd, qdd=fp.qdd, omega=m0.w_all, d=d)
     k, bb, ab, mb, ma, w_all = m0.k, m0.bb, m0.ab, m0.mb, m0.ma, m0.w_all
     lengths, rho, e_mod, h_m, area = m0.lengths, m0.rho, m0.e_mod, m0.h_m, m0.area
     l1, l2 = x[:, 0] * 1e-3, x[:, 1] * 1e-3
@@ -280,8 +208,8 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         out[f"{name}_max_stress"] = stress["max_stress"]
         out[f"{name}_stress_amplitude"] = stress["stress_amplitude"]
     shared_outputs(out, k["th2"][node], l2, tr, cx + dcx, cy + dcy, bx.shape, w_all, mb, ma, ratios, omega)
-    out["coupling_passes"] = passes
+    out["coupling_passes"] = fp.passes
     out["_buckles"] = unstable
-    out["_diverges"] = unstable & ~(ratios[0][1] | ratios[1][1])
-    out["_unconverged"] = ~converged & ~unstable
+    out["_diverges"] = unstable & ~fp.statically
+    out["_unconverged"] = ~fp.converged & ~unstable
     return out

@@ -23,6 +23,8 @@ from .._link import too_deformed
 from ..responses import default_time_grid
 from ._kinematics import linkage_assembly, resolve
 from ._model import Linkage
+from .._loop_iteration import MAX_PASSES
+from ._coupled_model import check_coupled, simulate_chunk_coupled
 from ._simulate import simulate_chunk
 
 from typing import TYPE_CHECKING
@@ -117,6 +119,7 @@ def simulate_linkage(
     joint_shortening: bool | None = None,
     max_step: float | None = 4e-3,
     link_properties: npt.ArrayLike | None = None,
+    coupling: str = "substructured",
 ) -> Responses:
     """Simulate a flexible linkage for a whole population of designs at once.
 
@@ -158,6 +161,18 @@ def simulate_linkage(
     link_properties : array_like, shape (N, n_links, 4) or (n_links, 4), optional
         Per design and dyad link (``linkage.dyad_links`` order): ``(rho, E, h, a)`` in kg/m^3, Pa,
         mm, mm; replaces every link's material and section.
+    coupling : {"substructured", "coupled"}
+        ``"substructured"`` (default): each flexible link is a pinned-pinned substructure whose
+        joints move quasi-statically (and, with ``joint_shortening``, with its chord
+        shortening). ``"coupled"``: the closed loops assembled through their shared joints
+        (module ``linkage._coupled_model``, the four-bar's ``coupling="coupled"`` for any
+        linkage of RRR dyads): every joint moves with the elongation and second-order chord
+        shortening of every link that meets there, and its acceleration loads all of them and
+        the joint forces at every instant, solved to a fixed point; the joints' motion always
+        includes the chord shortening, so ``joint_shortening`` must be left unset. Adds
+        ``coupling_passes`` (N,), the propagations each design needed; a design whose fixed
+        point does not settle is masked with its reason. Validated against Exudyn in
+        docs/validation.md (section 6); a linkage with an RRP dyad raises ValueError.
 
     Returns
     -------
@@ -196,6 +211,14 @@ def simulate_linkage(
     check_choice(initial_state, "initial_state", ("quasi-static", "undeformed"))
     geometric_stiffness = check_bool(geometric_stiffness, "geometric_stiffness")
     rotating_frame = check_bool(rotating_frame, "rotating_frame")
+    check_choice(coupling, "coupling", ("substructured", "coupled"))
+    if coupling == "coupled":
+        check_coupled(linkage)
+        if joint_shortening is not None:
+            raise ValueError(f"joint_shortening = {joint_shortening!r} is an option of coupling = 'substructured'; "
+                             "the coupled model always moves the joints with the links' chord shortening: "
+                             "leave it unset (None)")
+        joint_shortening = False
     joint_shortening = check_bool(linkage.joint_shortening if joint_shortening is None else joint_shortening,
                                   "joint_shortening")
     max_step = check_positive_scalar(max_step, "max_step", "s")
@@ -228,11 +251,20 @@ def simulate_linkage(
     if link_properties is not None:
         props = _link_properties(link_properties, x.shape[0], linkage.dyad_links)
         geo["props"] = {nm: props[:, j] for j, nm in enumerate(linkage.dyad_links)}
-    opts = (omega, zeta, n_el, slider, initial_state, geometric_stiffness, rotating_frame, joint_shortening)
+    opts = (omega, zeta, n_el, slider, initial_state, geometric_stiffness, rotating_frame)
+    if coupling == "substructured":
+        chunk, opts = simulate_chunk, opts + (joint_shortening,)
+    else:
+        chunk = simulate_chunk_coupled
     # a design far outside real mechanisms can overflow: its row is masked below as not finite
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        parts = [simulate_chunk(linkage, _rows(geo, slice(i, i + _CHUNK)), grid, *opts)
+        parts = [chunk(linkage, _rows(geo, slice(i, i + _CHUNK)), grid, *opts)
                  for i in range(0, xs.shape[0], _CHUNK)]
+    if coupling == "coupled":  # a design whose fixed point did not settle is masked, with the reason
+        unconverged = np.concatenate([p.pop("_unconverged") for p in parts]) & valid
+        valid = valid & ~unconverged
+        reason = np.where(unconverged, "the coupled model's fixed-point iteration did not settle in "
+                          f"{MAX_PASSES} passes", reason)
     buckles = np.concatenate([p.pop("_buckles") for p in parts]) & valid
     diverges = np.concatenate([p.pop("_diverges") for p in parts]) & buckles
     assembles = valid

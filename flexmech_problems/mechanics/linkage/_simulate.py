@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import beam
+from .._coupled import chord_shortening
 from .._link import (
     DIVERGENCE_SCALE,
     at_all_nodes,
@@ -31,10 +32,11 @@ from .._link import (
 from ..modal import propagate_fast
 from ..sections import rod_section
 from ..slider_crank import slider_guide_rates
-from ..stress import link_mass, link_stress
+from ..stress import link_mass
 from ._dynamics import joint_accelerations, joint_displacements, pin_forces
 from ._kinematics import linkage_kinematics
 from ._model import RRP, Linkage
+from ._outputs import flexible_link_outputs
 
 __all__ = ["simulate_chunk"]
 
@@ -196,11 +198,7 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
             chord = {}
             for j, nm in enumerate(flex):
                 sl_b = slice(j * mb, (j + 1) * mb)
-                qb, qdb, qddb = q[:, sl_b], qd[:, sl_b], qdd[:, sl_b]
-                L = data[nm]["L"]
-                c0 = _bilinear(bb.geometric[0], qb, qb) / (2 * L)
-                c1 = _bilinear(bb.geometric[0], qdb, qb) / L
-                c2 = (_bilinear(bb.geometric[0], qdb, qdb) + _bilinear(bb.geometric[0], qb, qddb)) / L
+                c0, c1, c2 = chord_shortening(bb.geometric[0], q[:, sl_b], qd[:, sl_b], qdd[:, sl_b], data[nm]["L"])
                 chord[nm] = (-c0, -c1, -c2)
             moved = joint_accelerations(linkage, k, slice(1, 1 + q.shape[0]), chord)
             acc = {jn: tuple(at_all_nodes(np.broadcast_to(v, q[:, 0].shape)) for v in a_xy)
@@ -243,7 +241,8 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
     if joint_shortening:
         for j, nm in enumerate(flex):
             if nm in elong:
-                chord = quadratic((bb.geometric[0],), q[:, j * mb : (j + 1) * mb])[0] / (2 * data[nm]["L"])
+                sl_b = slice(j * mb, (j + 1) * mb)
+                chord = chord_shortening(bb.geometric[0], q[:, sl_b], qd[:, sl_b], qdd[:, sl_b], data[nm]["L"])[0]
                 elong[nm] = elong[nm] - chord
     disp = joint_displacements(linkage, k, node, elong, {j: r[0] for j, r in shift.items()})
 
@@ -273,22 +272,8 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
         px = 0.5 * (sx[node] + ex[node]) + co * u_abs - so * w_mid + 0.5 * (dsx + dex)
         py = 0.5 * (sy[node] + ey[node]) + so * u_abs + co * w_mid + 0.5 * (dsy + dey)
         out[f"{nm}_midpoint"] = np.stack([tr(px), tr(py)], axis=-1)
-        out[f"{nm}_midpoint_deflection"] = tr(w_mid)
-        out[f"{nm}_midpoint_axial"] = tr(u_lin + shortening / length)
-        out[f"{nm}_axial_force"] = tr(lk["N"][node, 0])
-        out[f"{nm}_deflection_ratio"] = np.abs(w_mid).max(axis=0) / length
-        stress = link_stress(qb, bb.shapes, n_el, length, lk["E"], lk["h"], lk["area"], lk["N"][node])
-        out[f"{nm}_mass"] = link_mass(lk["rho"], lk["area"], length)
-        out[f"{nm}_max_stress"] = stress["max_stress"]
-        out[f"{nm}_stress_amplitude"] = stress["stress_amplitude"]
-        freq_b = omegas_b[i].T / (2 * np.pi)
-        out[f"{nm}_bending_frequencies"] = freq_b
-        out[f"{nm}_axial_frequencies"] = omegas_a[i].T / (2 * np.pi)
-        ratio = ratios[i][0]
-        out[f"{nm}_buckling_ratio"] = ratio
-        with np.errstate(divide="ignore"):
-            out[f"{nm}_buckling_safety"] = np.where(ratio > 0, 1.0 / np.maximum(ratio, 1e-300), np.inf)
-        out[f"{nm}_frequency_ratio"] = freq_b[:, 0] / (omega / (2 * np.pi))
+        flexible_link_outputs(out, nm, lk, qb, w_mid, u_lin + shortening / length, lk["N"][node], bb, n_el,
+                              omegas_b[i], omegas_a[i], ratios[i][0], omega)
     ck = linkage.crank
     th2 = k["th2"][node]  # (n_t, 1): the same for every design
     pvx, pvy = k["joints"][ck.pivot]["p"]
@@ -310,17 +295,6 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
     out["_buckles"] = unstable
     out["_diverges"] = unstable & ~statically
     return out
-
-
-def _bilinear(g, a, b):
-    """``sum_ij g[i, j] a[:, i] b[:, j]`` for modal states (n_t, m, N), in a fixed order (batch
-    independent, as ``_link.combine``)."""
-    acc = np.zeros_like(a[:, 0])
-    for i in range(a.shape[1]):
-        for j in range(b.shape[1]):
-            if g[i, j] != 0.0:
-                acc = acc + g[i, j] * (a[:, i] * b[:, j])
-    return acc
 
 
 def _turn_average_inverse_cos2(linkage, geo, d):

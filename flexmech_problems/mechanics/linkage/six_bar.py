@@ -62,9 +62,10 @@ def simulate_six_bar(
     initial_state: str = "quasi-static",
     geometric_stiffness: bool = True,
     rotating_frame: bool = True,
-    joint_shortening: bool = True,
+    joint_shortening: bool | None = None,
     max_step: float | None = 4e-3,
     link_properties: npt.ArrayLike | None = None,
+    coupling: str = "substructured",
 ) -> Responses:
     """Simulate flexible six-bars for a whole population of designs at once.
 
@@ -80,14 +81,19 @@ def simulate_six_bar(
         flexible links (coupler, follower, link5, link6; defaults 2660, 71e9, 1.5, 24).
     omega, zeta, n_elements, initial_state, geometric_stiffness, rotating_frame, max_step
         As for :func:`simulate_four_bar`.
-    joint_shortening : bool
-        The joints move with the links' second-order chord shortening, whose acceleration loads
-        the links hung from them (default True here, unlike the four-bar: a dyad hung from the
-        coupler-follower joint is shaken by the coupler's shortening at twice its bending
-        frequency; see :func:`simulate_linkage` and docs/linkages.md).
+    joint_shortening : bool, optional
+        Of the substructured model: the joints move with the links' second-order chord
+        shortening, whose acceleration loads the links hung from them (None, the default, means
+        True here, unlike the four-bar: a dyad hung from the coupler-follower joint is shaken by
+        the coupler's shortening at twice its bending frequency; see :func:`simulate_linkage`
+        and docs/linkages.md). Leave it unset with ``coupling="coupled"``.
     link_properties : array_like, shape (N, 4, 4) or (4, 4), optional
         Per design and link (coupler, follower, link5, link6): ``(rho, E, h, a)`` in kg/m^3, Pa,
         mm, mm; replaces ``rho``, ``E``, ``h``, ``a``.
+    coupling : {"substructured", "coupled"}
+        ``"coupled"``: the two loops assembled through the shared joints ``C`` (coupler,
+        follower, link5) and ``E`` (link5, link6), as :func:`simulate_linkage`; adds
+        ``coupling_passes`` (N,). Against Exudyn: docs/validation.md, section 6.
 
     Returns
     -------
@@ -110,4 +116,4 @@ def simulate_six_bar(
     return simulate_linkage(SIX_BAR, X, t, rho=rho, E=E, h=h, a=a, omega=omega, zeta=zeta, n_elements=n_elements,
                             initial_state=initial_state, geometric_stiffness=geometric_stiffness,
                             rotating_frame=rotating_frame, joint_shortening=joint_shortening, max_step=max_step,
-                            link_properties=link_properties)
+                            link_properties=link_properties, coupling=coupling)
