@@ -120,3 +120,41 @@ def test_substructured_default_unchanged():
     assert "coupling_passes" not in default
     for k in PATHS:
         np.testing.assert_array_equal(default[k], explicit[k])
+
+
+def _sb_designs():
+    return np.array([np.load(DATA / f"exudyn_{did}.npz")["design"] for did in ("SB1", "SB2")])
+
+
+def _largest(r, ref, keys):
+    return max(nrmse(r[k][i], ref[k][i]) for k in keys for i in range(ref.valid.size))
+
+
+DEFL = tuple(f"{nm}_midpoint_deflection" for nm in LINKS)
+
+
+def test_two_elements_in_the_default_regime_within_1_percent_of_the_converged_coupled_six_bar():
+    x = _sb_designs()
+    fine = simulate_six_bar(x, coupling="coupled", n_elements=16)  # within 4.1e-7 of 32 (docs)
+    two = simulate_six_bar(x, coupling="coupled")  # defaults: 2 elements, quasi-static, zeta 0.02
+    assert _largest(two, fine, DEFL) < 1e-2  # measured 0.165 % (SB1's link5)
+    for k in PATHS:
+        for i in range(x.shape[0]):
+            assert _path_error(two[k][i], fine[k][i]) < 1e-3, k
+
+
+def test_coupled_six_bar_mesh_convergence_is_fourth_order():
+    x = _sb_designs()
+    ref = simulate_six_bar(x, coupling="coupled", n_elements=16)
+    err = [_largest(simulate_six_bar(x, coupling="coupled", n_elements=n), ref, DEFL) for n in (2, 4, 8)]
+    # cubic Hermite elements: n^-4 (16x per halving, 10x or more with the reference's own error)
+    assert err[0] / err[1] > 10 and err[1] / err[2] > 10, err
+
+
+def test_coupled_six_bar_time_step_convergence_in_the_default_regime():
+    x = _sb_designs()
+    ref = simulate_six_bar(x, coupling="coupled", n_elements=4, max_step=2.5e-4)
+    err = [_largest(simulate_six_bar(x, coupling="coupled", n_elements=4, max_step=ms), ref, DEFL)
+           for ms in (4e-3, 2e-3, 1e-3)]
+    assert err[0] < 1e-3, err  # the default step: measured 7.8e-4 at 8 elements (docs)
+    assert err[0] > err[1] > err[2] and err[0] / err[2] > 10, err
