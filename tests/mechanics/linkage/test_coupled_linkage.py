@@ -158,3 +158,61 @@ def test_coupled_six_bar_time_step_convergence_in_the_default_regime():
            for ms in (4e-3, 2e-3, 1e-3)]
     assert err[0] < 1e-3, err  # the default step: measured 7.8e-4 at 8 elements (docs)
     assert err[0] > err[1] > err[2] and err[0] / err[2] > 10, err
+
+
+def test_undamped_elastic_energy_balance_of_the_coupled_six_bar_closes():
+    # as the four-bar's (tests/mechanics/test_coupled.py): with no damping, the power that the
+    # rigid-body motion and the joints' elastic motion feed into the links' elastic coordinates,
+    # through the modal loads g and the time-varying stiffness K(t) = diag(omega^2) + C(t),
+    #   d/dt [ |q'|^2 / 2 + q^T K(t) q / 2 ] = q' . g + q^T K'(t) q / 2,
+    # integrated over the run equals the change of the elastic kinetic + strain energy of all
+    # four links. Measured over the run less 4 steps at each end (the grid's end nodes repeat
+    # their neighbours' axial forces, so the coupling's rate there is one-sided: over the whole
+    # run that adds an end error that falls only as h, 1.0e-6 (SB1) and 2.9e-5 (SB2) at 16 us);
+    # inside, the imbalance falls as h^2: 3.7e-5 and 7.8e-5 at 0.25 ms, 1.6e-7 and 1.2e-7 at
+    # 16 us, the step of this test (docs/validation.md section 6)
+    from flexmech_problems.mechanics._checks import check_time_grid
+    from flexmech_problems.mechanics._grid import internal_grid
+    from flexmech_problems.mechanics.linkage import SIX_BAR
+    from flexmech_problems.mechanics.linkage._coupled_model import simulate_chunk_coupled
+    from flexmech_problems.mechanics.linkage._kinematics import resolve
+    from flexmech_problems.mechanics.responses import default_time_grid
+
+    t, dt, n_pre = check_time_grid(default_time_grid())
+    grid = internal_grid(dt, n_pre, t.size, 1.5625e-5)
+    for i, x in enumerate(_sb_designs()):  # one at a time: the diagnostics are the last pass's
+        geo = resolve(SIX_BAR, x[None], {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0})
+        diag = {}
+        simulate_chunk_coupled(SIX_BAR, geo, grid, 26.18, 0.0, 2, "elastic", "quasi-static", True, True, diag)
+        imbalance, kinetic_range = elastic_energy_imbalance(diag, grid.h, skip=4)
+        assert abs(imbalance) < 1e-6 * kinetic_range, (i, imbalance, kinetic_range)
+
+
+def elastic_energy_imbalance(diag, h, skip=0, design=0):
+    """(work - change of elastic energy, range of the elastic kinetic energy) of one design of a
+    coupled run's diagnostics (of a single design, or of designs that took the same passes: the
+    load and coupling are the last propagation's), by Simpson's rule over the run less ``skip``
+    steps at each end."""
+    i = design
+    q, qd, om, cp = diag["q"][:, :, i], diag["qd"][:, :, i], diag["omega"][:, i], diag["coupling"]
+    load = diag["load"][1:-1, :, i]
+    n_out, m = q.shape
+    mb = cp.g.shape[1]
+
+    def coupling_matrix(p):  # (n_t, m, m) from coefficients (n_t, n_p)
+        out = np.zeros((p.shape[0], m, m))
+        for j in range(cp.g.shape[0]):
+            o = int(cp.offset[j])
+            out[:, o : o + mb, o : o + mb] += p[:, j, None, None] * cp.g[j]
+        return out
+
+    c = coupling_matrix(cp.p[1:-1, :, i])
+    cdot = coupling_matrix(cp.dp[1:-1, :, i])
+    kinetic = 0.5 * (qd**2).sum(axis=1)
+    strain = 0.5 * ((om**2) * q**2).sum(axis=1) + 0.5 * np.einsum("ta,tab,tb->t", q, c, q)
+    power = (qd * load).sum(axis=1) + 0.5 * np.einsum("ta,tab,tb->t", q, cdot, q)
+    a = 2 * ((skip + 1) // 2)
+    n = a + (n_out - 1 - 2 * skip - a) // 2 * 2  # Simpson's rule over pairs of steps, from a to n
+    work = h / 3 * (power[a] + 4 * power[a + 1:n:2].sum() + 2 * power[a + 2:n - 1:2].sum() + power[n])
+    change = (kinetic[n] + strain[n]) - (kinetic[a] + strain[a])
+    return work - change, np.ptp(kinetic)
