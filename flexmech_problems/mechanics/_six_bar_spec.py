@@ -33,4 +33,5 @@ SIX_BAR_MECHANISM = linkage_mechanism(
     bounds=SIX_BAR_BOUNDS, simulator=simulate_six_bar,
     # simulate_six_bar's own defaults: aluminium links 1.5 mm x 24 mm as the four-bar's, and the
     # joints moving with the links' chord shortening (docs/linkages.md)
-    parameters={"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0, "joint_shortening": True, "link_properties": None})
+    parameters={"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0, "joint_shortening": True, "link_properties": None,
+                "coupling": "substructured"})

@@ -169,7 +169,7 @@ def simulate_linkage(
         linkage of RRR dyads): every joint moves with the elongation and second-order chord
         shortening of every link that meets there, and its acceleration loads all of them and
         the joint forces at every instant, solved to a fixed point; the joints' motion always
-        includes the chord shortening, so ``joint_shortening`` must be left unset. Adds
+        includes the chord shortening (``joint_shortening`` False is refused). Adds
         ``coupling_passes`` (N,), the propagations each design needed; a design whose fixed
         point does not settle is masked with its reason. Validated against Exudyn in
         docs/validation.md (section 6); a linkage with an RRP dyad raises ValueError.
@@ -214,11 +214,11 @@ def simulate_linkage(
     check_choice(coupling, "coupling", ("substructured", "coupled"))
     if coupling == "coupled":
         check_coupled(linkage)
-        if joint_shortening is not None:
-            raise ValueError(f"joint_shortening = {joint_shortening!r} is an option of coupling = 'substructured'; "
-                             "the coupled model always moves the joints with the links' chord shortening: "
-                             "leave it unset (None)")
-        joint_shortening = False
+        if joint_shortening is not None and not check_bool(joint_shortening, "joint_shortening"):
+            raise ValueError("joint_shortening = False is an option of coupling = 'substructured'; the coupled "
+                             "model always moves the joints with the links' chord shortening: leave it unset "
+                             "(None) or True")
+        joint_shortening = False  # of the substructured model only
     joint_shortening = check_bool(linkage.joint_shortening if joint_shortening is None else joint_shortening,
                                   "joint_shortening")
     max_step = check_positive_scalar(max_step, "max_step", "s")

@@ -21,7 +21,8 @@ __all__ = ["LinkageSpec", "linkage_spec", "response_table", "MODEL_OPTIONS"]
 
 #: the keyword options of :func:`simulate_linkage` (besides the time grid)
 MODEL_OPTIONS = ("rho", "E", "h", "a", "omega", "zeta", "n_elements", "slider", "initial_state",
-                 "geometric_stiffness", "rotating_frame", "joint_shortening", "max_step", "link_properties")
+                 "geometric_stiffness", "rotating_frame", "joint_shortening", "max_step", "link_properties",
+                 "coupling")
 
 
 def response_table(linkage: Linkage) -> tuple[tuple[str, str, str], ...]:

@@ -62,7 +62,7 @@ def simulate_six_bar(
     initial_state: str = "quasi-static",
     geometric_stiffness: bool = True,
     rotating_frame: bool = True,
-    joint_shortening: bool | None = None,
+    joint_shortening: bool = True,
     max_step: float | None = 4e-3,
     link_properties: npt.ArrayLike | None = None,
     coupling: str = "substructured",
@@ -81,12 +81,12 @@ def simulate_six_bar(
         flexible links (coupler, follower, link5, link6; defaults 2660, 71e9, 1.5, 24).
     omega, zeta, n_elements, initial_state, geometric_stiffness, rotating_frame, max_step
         As for :func:`simulate_four_bar`.
-    joint_shortening : bool, optional
+    joint_shortening : bool
         Of the substructured model: the joints move with the links' second-order chord
-        shortening, whose acceleration loads the links hung from them (None, the default, means
-        True here, unlike the four-bar: a dyad hung from the coupler-follower joint is shaken by
-        the coupler's shortening at twice its bending frequency; see :func:`simulate_linkage`
-        and docs/linkages.md). Leave it unset with ``coupling="coupled"``.
+        shortening, whose acceleration loads the links hung from them (default True here, unlike
+        the four-bar: a dyad hung from the coupler-follower joint is shaken by the coupler's
+        shortening at twice its bending frequency; see :func:`simulate_linkage` and
+        docs/linkages.md). The coupled model always includes it (False is refused there).
     link_properties : array_like, shape (N, 4, 4) or (4, 4), optional
         Per design and link (coupler, follower, link5, link6): ``(rho, E, h, a)`` in kg/m^3, Pa,
         mm, mm; replaces ``rho``, ``E``, ``h``, ``a``.

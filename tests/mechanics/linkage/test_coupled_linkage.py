@@ -108,10 +108,26 @@ def test_coupled_six_bar_batch_equals_row_by_row():
 def test_coupled_options_are_checked_with_their_names():
     with pytest.raises(ValueError, match="coupling must be one of 'substructured', 'coupled'; got 'loop'"):
         simulate_six_bar(DESIGNS[0], coupling="loop")
-    with pytest.raises(ValueError, match="joint_shortening = True is an option of coupling = 'substructured'"):
-        simulate_six_bar(DESIGNS[0], coupling="coupled", joint_shortening=True)
+    with pytest.raises(ValueError, match="joint_shortening = False is an option of coupling = 'substructured'"):
+        simulate_six_bar(DESIGNS[0], coupling="coupled", joint_shortening=False)
     with pytest.raises(ValueError, match="RRP dyad 'slider'"):
         simulate_linkage(SLIDER_CRANK_LINKAGE, [50, 350, 2660, 71e9, 1.5, 24], coupling="coupled")
+
+
+def test_coupled_joint_shortening_true_is_the_coupled_model():
+    one = simulate_six_bar(DESIGNS[0], coupling="coupled", joint_shortening=True)
+    two = simulate_six_bar(DESIGNS[0], coupling="coupled")
+    for k in PATHS:
+        np.testing.assert_array_equal(one[k], two[k])
+
+
+def test_the_six_bar_problem_takes_the_coupled_model():
+    problem = fm.get_problem("six-bar-combined", coupling="coupled")
+    x = np.array([DESIGNS[0], DESIGNS[0] * 1.01])
+    out = problem.evaluate(x, return_values_of=["F"])
+    ref = fm.get_problem("six-bar-combined")
+    assert out.shape == (2, 1) and np.all(np.isfinite(out))
+    assert not np.allclose(out, ref.evaluate(x, return_values_of=["F"]), rtol=1e-9, atol=0)
 
 
 def test_substructured_default_unchanged():
