@@ -183,7 +183,7 @@ def simulate_chunk_coupled(linkage: Linkage, geo: dict, grid, omega, zeta, n_el,
     """One batch of designs of the coupled model; the outputs of ``_simulate.simulate_chunk`` plus
     ``coupling_passes`` (N,), the propagations each design needed. ``slider`` is unused (no RRP
     dyad is coupled). ``diagnostics``, a dict, receives the last propagation's state, load,
-    coupling, frequencies and the joints' displacement, as for the four-bar."""
+    coupling, frequencies, the joints' displacement, the loop model and the axial forces."""
     n = next(iter(geo["length"].values())).shape[0]
 
     def build(rows):
@@ -193,7 +193,7 @@ def simulate_chunk_coupled(linkage: Linkage, geo: dict, grid, omega, zeta, n_el,
     fp = iterate_loop(build, n, grid.n_nodes, geometric_stiffness)
     m0 = fp.model
     if diagnostics is not None:
-        diagnostics.update(fp.last, q=fp.q, qd=fp.qd, qdd=fp.qdd, omega=m0.w_all, d=fp.d, model=m0)
+        diagnostics.update(fp.last, q=fp.q, qd=fp.qd, qdd=fp.qdd, omega=m0.w_all, d=fp.d, model=m0, axial=fp.axial)
     k, data, bb, ab, mb, ma = m0.k, m0.data, m0.bb, m0.ab, m0.mb, m0.ma
     flex = linkage.flexible_links
     sel = grid.output_nodes
