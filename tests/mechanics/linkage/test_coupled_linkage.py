@@ -232,3 +232,31 @@ def elastic_energy_imbalance(diag, h, skip=0, design=0):
     work = h / 3 * (power[a] + 4 * power[a + 1:n:2].sum() + 2 * power[a + 2:n - 1:2].sum() + power[n])
     change = (kinetic[n] + strain[n]) - (kinetic[a] + strain[a])
     return work - change, np.ptp(kinetic)
+
+
+def test_a_rigid_link_keeps_its_length_in_the_loop():
+    # link5 rigid: its loop equation has no chord change; in the default regime the coupled and
+    # substructured six-bars then agree as they do with four flexible links (measured <= 8.7e-5)
+    import dataclasses
+
+    from flexmech_problems.mechanics.linkage import SIX_BAR, Link
+
+    linkage = dataclasses.replace(SIX_BAR, links=(Link(name="link5", flexible=False),))
+    x = DESIGNS[0]
+    cpl, sub = simulate_linkage(linkage, x, coupling="coupled"), simulate_linkage(linkage, x)
+    assert cpl.valid and set(cpl) - set(sub) == {"coupling_passes"}
+    assert "link5_midpoint_deflection" not in cpl
+    for k in ("coupler", "follower", "link6"):
+        assert nrmse(cpl[f"{k}_midpoint_deflection"], sub[f"{k}_midpoint_deflection"]) < 1e-3, k
+    assert np.abs(cpl["joint_E"] - sub["joint_E"]).max() < 1e-6 * np.ptp(sub["joint_E"])
+
+
+def test_a_design_whose_fixed_point_does_not_settle_is_masked_with_its_reason():
+    from unittest import mock
+
+    from flexmech_problems.mechanics import _loop_iteration
+
+    with mock.patch.object(_loop_iteration, "MAX_PASSES", 2):  # SB1 needs 5 in the default regime
+        r = simulate_six_bar(DESIGNS[:1], coupling="coupled")
+    assert not r.valid[0] and "fixed-point iteration did not settle" in r.reason[0]
+    assert np.isnan(r["joint_E"][0]).all()
