@@ -23,7 +23,7 @@ import numpy as np
 from ._four_bar_outputs import shared_outputs
 from . import beam
 from ._coupled import LoopLink, chord_shortening, joint_motion
-from ._loop_iteration import MAX_PASSES, PASS_TOLERANCE, RELAX_LIMIT, iterate_loop
+from ._loop_iteration import MAX_PASSES, PASS_TOLERANCE, RELAX_LIMIT, iterate_loop  # the constants re-exported
 from ._link import (
     DIVERGENCE_SCALE,
     at_all_nodes,
