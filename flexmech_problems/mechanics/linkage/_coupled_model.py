@@ -175,7 +175,8 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
         delta_rates.append((rate1, rate(rate1, h)))
     return SimpleNamespace(k=k, data=data, loop=loop, n_joints=n_joints, joints=joints, bb=bb, ab=ab, mb=mb,
                            ma=ma, omegas_b=omegas_b, omegas_a=omegas_a, w_all=w_all, scale=scale, load=load,
-                           axial=axial, assemble=assemble, p_of=p_of, solve=solve, joint=joint, last=last)
+                           axial=axial, assemble=assemble, p_of=p_of, solve=solve, joint=joint, last=last,
+                           elongation=elongation, delta_rates=delta_rates, flex=flex)
 
 
 def simulate_chunk_coupled(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider, initial_state_kind,
