@@ -42,7 +42,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["LoopLink", "chord_shortening", "chord_shortening_numpy", "joint_motion", "chord_acceleration"]
+__all__ = ["LoopLink", "chord_shortening", "chord_shortening_numpy", "joint_motion", "chord_acceleration",
+           "COMPLIANCE_BAND", "compliance_time_scale", "compliance_rates"]
+
+#: the joints' elastic compliance (the links' elongation under their elastic axial forces) moves
+#: the joints with the response below ``COMPLIANCE_BAND`` times the highest first bending
+#: frequency of the loop's links: its rates are taken from the elongation smoothed by a Gaussian
+#: of ``sigma = 1 / (COMPLIANCE_BAND * omega_1)`` (``compliance_rates``), which passes 97 % of it
+#: at ``omega_1``, 61 % at ``4 omega_1`` and 1 % at ``12 omega_1``. Why: the quasi-static joint
+#: has no mass, so what it gives the upper bending modes (kHz) of an undamped run comes back
+#: through the links' inertia and the fixed point diverges once the grid resolves them (measured:
+#: unsmoothed it stops settling at 0.125 ms on FB1, FB2, SB1, SB2); with 4 it settles in 6-8
+#: passes at every step from 4 ms down to 0.0625 ms (docs/validation.md, section 6)
+COMPLIANCE_BAND = 4.0
 
 
 @dataclass(frozen=True)
@@ -236,6 +248,77 @@ def joint_motion(links, n_joints, b, bd, bdd):
     xdd = solve(np.stack(rhs, axis=-1))
     return (x.reshape(shape + (n_joints, 2)), xd.reshape(shape + (n_joints, 2)),
             xdd.reshape(shape + (n_joints, 2)))
+
+
+def compliance_time_scale(first_bending):
+    """The smoothing time scale (s) of the joints' compliance, per design.
+
+    Parameters
+    ----------
+    first_bending : sequence of ndarray, shape (N,)
+        Each flexible link's first bending angular frequency (rad/s).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        ``1 / (COMPLIANCE_BAND * max_j first_bending[j])`` in s.
+
+    Examples
+    --------
+    >>> float(compliance_time_scale([np.array([100.0]), np.array([250.0])])[0])
+    0.001
+    """
+    return 1.0 / (COMPLIANCE_BAND * np.max(np.stack(first_bending), axis=0))
+
+
+def _smooth(values, sigma):
+    """``values`` (n_t, N) smoothed along axis 0 by a Gaussian of ``sigma`` (N,) samples, per design.
+
+    The kernel is cut at 4 sigma and normalised per design, and the edges repeat the end value;
+    the shifts are summed in a fixed order with zero weight past a design's own radius, so that
+    a design's result does not depend on its batch."""
+    sigma = np.maximum(np.asarray(sigma, dtype=float), 1e-12)
+    radius = np.ceil(4.0 * sigma).astype(np.int64)
+    n_t = values.shape[0]
+    big = min(int(radius.max()), n_t - 1)
+    shifts = np.arange(-big, big + 1)
+    weights = np.exp(-0.5 * (shifts[:, None] / sigma[None, :]) ** 2) * (np.abs(shifts)[:, None] <= radius[None, :])
+    weights = weights / weights.sum(axis=0)
+    out = np.zeros_like(values)
+    rows = np.arange(n_t)
+    for i, k in enumerate(shifts):
+        out = out + weights[i] * values[np.clip(rows + k, 0, n_t - 1)]
+    return out
+
+
+def compliance_rates(elastic_elongation, time_scale, h):
+    """First two rates of the links' elastic elongation, smoothed on the compliance's time scale.
+
+    Parameters
+    ----------
+    elastic_elongation : ndarray, shape (n_nodes, N)
+        A link's elongation (m) under its axial force less that under the rigid-body one.
+    time_scale : ndarray, shape (N,)
+        :func:`compliance_time_scale` (s).
+    h : float
+        The grid's step (s).
+
+    Returns
+    -------
+    tuple of ndarray, shape (n_nodes, N)
+        The rates (m/s, m/s^2) of the smoothed elongation (2nd-order differences, as the
+        rigid-body part's).
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 1.0, 1001)[:, None]
+    >>> r1, r2 = compliance_rates(t**2, np.array([1e-4]), 1e-3)
+    >>> bool(np.allclose(r2[5:-5], 2.0))
+    True
+    """
+    smooth = _smooth(elastic_elongation, time_scale / h)
+    r1 = np.gradient(smooth, h, axis=0, edge_order=2)
+    return r1, np.gradient(r1, h, axis=0, edge_order=2)
 
 
 def chord_acceleration(link, ddd):

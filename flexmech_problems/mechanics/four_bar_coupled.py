@@ -22,7 +22,7 @@ import numpy as np
 
 from ._four_bar_outputs import shared_outputs
 from . import beam
-from ._coupled import LoopLink, chord_shortening, joint_motion
+from ._coupled import LoopLink, chord_shortening, compliance_rates, compliance_time_scale, joint_motion
 from ._loop_iteration import MAX_PASSES, PASS_TOLERANCE, RELAX_LIMIT, iterate_loop  # the constants re-exported
 from ._link import (
     DIVERGENCE_SCALE,
@@ -117,14 +117,26 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
     last = {}
 
     def joint(q, qd, qdd, axial):
+        compliant = compliance_rates_of(qdd) if geometric_stiffness else None
         b, bd, bdd = [], [], []
         for j in range(2):
             sl = slice(j * mb, (j + 1) * mb)
             short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl], lengths[j])]
             b.append(elongation(axial[j], j) - short[0])
-            bd.append(delta_rates[j][0] - short[1])
-            bdd.append(delta_rates[j][1] - short[2])
+            r1, r2 = delta_rates[j]
+            if compliant is not None:
+                r1, r2 = r1 + compliant[j][0], r2 + compliant[j][1]
+            bd.append(r1 - short[1])
+            bdd.append(r2 - short[2])
         return joint_motion(loop, 1, b, bd, bdd)
+
+    def compliance_rates_of(qdd):
+        """Per link the rates of its elongation under the elastic part of its axial force that
+        the links' elastic transverse inertia ``qdd`` puts in the joint force at C (smoothed on
+        ``time_scale``, ``_coupled.COMPLIANCE_BAND``): the joints' compliance."""
+        _, with_inertia = assemble(no_extra, qdd)
+        return [compliance_rates(elongation(with_inertia[j], j) - elongation(rigid_axial[j], j), time_scale, h)
+                for j in range(2)]
 
     def p_of(axial_forces):  # N / (rho A L^2) per link, the propagator's axial-force coefficients
         return [axial_forces[j] / (rho_a[j] * lengths[j] ** 2) for j in range(2)]
@@ -136,13 +148,17 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
 
     no_extra = [{key: zero for key in rigid[j]} for j in range(2)]
     load, axial = assemble(no_extra, None)
+    rigid_axial = axial
     # The elongation's rates are those of the rigid-body axial forces (closed-form kinematics,
-    # smooth); the elastic part of the axial force moves the joint (its displacement includes
-    # it) but its acceleration is left out: differenced, it feeds the upper bending modes, near
-    # the joint's own axial dynamics (kHz), back into the joint, which the quasi-static joint
-    # does not represent, and the fixed point diverges at small steps; taken from the modal
-    # equations (4th derivative g'' - w^2 q'') it does the same through g''. The elongation is
-    # 0.2-0.4 um on FB1, its bending shortening 4-11 um (docs/model.md)
+    # smooth) plus, in ``joint``, those of the part the links' elastic transverse inertia adds to
+    # the joint force (the joints' compliance: a link vibrating against a joint that gives way
+    # through the other link's stretch), smoothed on ``time_scale``. The part the chords' own
+    # elastic acceleration adds (the joint's mass on the links' axial stiffness, kHz) is left
+    # out: differenced, it feeds that joint mode back into the joint, which the quasi-static
+    # joint does not represent, and the fixed point diverges at small steps (measured at 0.25 ms,
+    # docs/validation.md). The elongation is 0.2-0.4 um on FB1, its bending shortening 4-11 um
+    # (docs/model.md)
+    time_scale = compliance_time_scale([w[0] for w in omegas_b])
     delta_rates = []
     for j in range(2):
         rate1 = rate(elongation(axial[j], j), h)

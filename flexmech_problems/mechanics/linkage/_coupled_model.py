@@ -24,7 +24,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .. import beam
-from .._coupled import LoopLink, chord_shortening, joint_motion
+from .._coupled import LoopLink, chord_shortening, compliance_rates, compliance_time_scale, joint_motion
 from .._link import (
     DIVERGENCE_SCALE,
     at_all_nodes,
@@ -147,6 +147,10 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
         return lk["L"] / (lk["E"] * lk["area"]) * (nn[:, 0] + nn[:, 1] / 2 + nn[:, 2] / 3)
 
     def joint(q, qd, qdd, axial_forces):
+        # the joints' compliance: the elongation's rates add those of the elastic axial forces
+        # that the links' elastic transverse inertia puts in the joint forces (smoothed, see
+        # _coupled.COMPLIANCE_BAND); without geometric stiffness the joint forces are rigid-body
+        compliant = compliance_rates_of(qdd) if correct else None
         b, bd, bdd = [], [], []
         for nm in linkage.dyad_links:
             if nm not in flex:  # a rigid link keeps its length
@@ -161,14 +165,26 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
             short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl],
                                                                data[nm]["L"])]
             b.append(elongation(axial_forces[j], nm) - short[0])
-            bd.append(delta_rates[j][0] - short[1])
-            bdd.append(delta_rates[j][1] - short[2])
+            r1, r2 = delta_rates[j]
+            if compliant is not None:
+                r1, r2 = r1 + compliant[j][0], r2 + compliant[j][1]
+            bd.append(r1 - short[1])
+            bdd.append(r2 - short[2])
         return joint_motion(loop, n_joints, b, bd, bdd)
+
+    def compliance_rates_of(qdd):
+        """Per flexible link the rates of its elongation under the elastic part of its axial
+        force (the joint forces of the elastic transverse inertia ``qdd``)."""
+        _, with_inertia = assemble(no_extra, qdd)
+        return [compliance_rates(elongation(with_inertia[j], nm) - elongation(axial[j], nm), time_scale, h)
+                for j, nm in enumerate(flex)]
 
     no_extra = [{key: zero for key in ("t0", "t1", "a0", "a1")} for _ in linkage.dyad_links]
     load, axial = assemble(no_extra, None)
-    # the elongation's rates are those of the rigid-body axial forces, as for the four-bar
-    # (four_bar_coupled: the elastic part's acceleration would feed the joints' kHz axial dynamics)
+    # the elongation's rates: those of the rigid-body axial forces (smooth, closed-form
+    # kinematics) plus, in ``joint``, those of the elastic transverse inertia's part, smoothed
+    # (four_bar_coupled says why the chords' own elastic acceleration is left out of them)
+    time_scale = compliance_time_scale([w[0] for w in omegas_b])
     delta_rates = []
     for j, nm in enumerate(flex):
         rate1 = rate(elongation(axial[j], nm), h)
