@@ -4,8 +4,8 @@ Run from the repository root:  python docs/scripts/coupled_six_bar_validation.py
 
 Prints markdown tables: the six-bar's substructured and coupled models against Exudyn (SB1, SB2;
 2 and 8 elements per link; undeformed start, zeta = 0, 1 ms step, and the default 4 ms), the
-sensitivity of SB2's link6 to its bending stiffness, an experiment (the joints also accelerating
-with the links' elastic elongation, not in the model), the coupled model's mesh and time-step
+sensitivity of SB2's link6 to its bending stiffness, the joints' compliance at every step
+(smoothed as in the model, and unsmoothed), the coupled model's mesh and time-step
 convergence, and what the coupling changes in the default regime. Needs only the package (and
 matplotlib for the figure); the reference comes from tests/data/exudyn_SB*.npz.
 """
@@ -19,9 +19,8 @@ import numpy as np
 
 from unittest import mock
 
-from flexmech_problems.mechanics._link import rate
+from flexmech_problems.mechanics import _coupled
 from flexmech_problems.mechanics.linkage import FOUR_BAR_LINKAGE, simulate_linkage, simulate_six_bar
-from flexmech_problems.mechanics.linkage import _coupled_model
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "data"
@@ -76,46 +75,29 @@ def sensitivity_table():
     return "\n".join(lines)
 
 
-def _elastic_elongation_rates(build):
-    """A loop model whose joints also accelerate with the elastic part of the links' elongation
-    (the rates of delta = int N / (E A) dx of the current pass's axial forces, difference
-    quotients on the grid) instead of the rigid-body part alone: an experiment, not the model."""
-    def patched(linkage, geo, grid, *args):
-        m = build(linkage, geo, grid, *args)
-        plain = m.joint
-
-        def joint(q, qd, qdd, axial_forces):
-            rigid = list(m.delta_rates)
-            for j, nm in enumerate(m.flex):
-                r1 = rate(m.elongation(axial_forces[j], nm), grid.h)
-                m.delta_rates[j] = (r1, rate(r1, grid.h))
-            try:
-                return plain(q, qd, qdd, axial_forces)
-            finally:
-                m.delta_rates[:] = rigid
-
-        m.joint = joint
-        return m
-    return patched
-
-
-def elastic_elongation_table():
-    """Against Exudyn with the joints' acceleration from the links' elastic elongation."""
-    head = ["design", "max_step (ms)", "valid", "deflections (coupler, follower[, link5, link6])", "passes"]
+def compliance_table():
+    """The joints' compliance at every step against Exudyn (8 elements): the model (its rates
+    smoothed on 1 / (COMPLIANCE_BAND omega_1)) and the same compliance unsmoothed."""
+    head = ["design", "max_step (ms)", "compliance", "valid", "deflections (coupler, follower[, link5, link6])",
+            "passes"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    with mock.patch.object(_coupled_model, "_loop_model", _elastic_elongation_rates(_coupled_model._loop_model)):
-        for ms in (1e-3, 5e-4, 2.5e-4):
-            for did in ("FB1", "FB2", "FB3", "FB4") + SB_IDS:
-                d = np.load(DATA / f"exudyn_{did}.npz")
-                if did.startswith("SB"):
-                    r, links = simulate_six_bar(d["design"], n_elements=8, max_step=ms, coupling="coupled",
-                                                **UNDEFORMED), LINKS
-                else:
-                    r, links = simulate_linkage(FOUR_BAR_LINKAGE, d["design"], n_elements=8, max_step=ms,
-                                                coupling="coupled", **UNDEFORMED), LINKS[:2]
-                vals = (", ".join(f"{nrmse(r[f'{nm}_midpoint_deflection'], d[f'{nm}_midpoint_deflection']):.2e}"
-                                  for nm in links) if r.valid else "masked: the fixed point did not settle")
-                lines.append(f"| {did} | {ms * 1e3:g} | {bool(r.valid)} | {vals} | {r['coupling_passes']} |")
+    for ms in (1e-3, 5e-4, 2.5e-4, 1.25e-4):
+        for band, label in ((_coupled.COMPLIANCE_BAND, "the model's"), (np.inf, "unsmoothed")):
+            if band == np.inf and ms > 2.5e-4:
+                continue  # unsmoothed: where the steps resolve the upper modes only
+            with mock.patch.object(_coupled, "COMPLIANCE_BAND", band):
+                for did in ("FB1", "FB2", "FB3", "FB4") + SB_IDS:
+                    d = np.load(DATA / f"exudyn_{did}.npz")
+                    if did.startswith("SB"):
+                        r, links = simulate_six_bar(d["design"], n_elements=8, max_step=ms, coupling="coupled",
+                                                    **UNDEFORMED), LINKS
+                    else:
+                        r, links = simulate_linkage(FOUR_BAR_LINKAGE, d["design"], n_elements=8, max_step=ms,
+                                                    coupling="coupled", **UNDEFORMED), LINKS[:2]
+                    vals = (", ".join(f"{nrmse(r[f'{nm}_midpoint_deflection'], d[f'{nm}_midpoint_deflection']):.2e}"
+                                      for nm in links) if r.valid else "masked: the fixed point did not settle")
+                    lines.append(f"| {did} | {ms * 1e3:g} | {label} | {bool(r.valid)} | {vals} | "
+                                 f"{r['coupling_passes']} |")
     return "\n".join(lines)
 
 
@@ -204,8 +186,8 @@ def main():
     print(exudyn_table(4e-3, elements=(8,), couplings=("coupled",)), "\n")
     print("## SB2 (coupled, 8 elements, 1 ms): sensitivity to one link's modulus\n")
     print(sensitivity_table(), "\n")
-    print("## Experiment: the joints also accelerate with the links' elastic elongation (8 elements)\n")
-    print(elastic_elongation_table(), "\n")
+    print("## The joints' compliance at every step (8 elements, undeformed, zeta = 0)\n")
+    print(compliance_table(), "\n")
     print("## Mesh convergence\n")
     print(mesh_table({}, "Default regime (quasi-static start, zeta = 0.02)"), "\n")
     print(mesh_table(dict(UNDEFORMED, max_step=2.5e-4), "Undeformed start, zeta = 0, max_step = 0.25 ms"), "\n")

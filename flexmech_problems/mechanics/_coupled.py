@@ -283,11 +283,13 @@ def _smooth(values, sigma):
     big = min(int(radius.max()), n_t - 1)
     shifts = np.arange(-big, big + 1)
     weights = np.exp(-0.5 * (shifts[:, None] / sigma[None, :]) ** 2) * (np.abs(shifts)[:, None] <= radius[None, :])
-    weights = weights / weights.sum(axis=0)
+    total = np.zeros_like(sigma)
+    for w in weights:  # in order, not numpy's pairwise sum (whose grouping depends on the batch)
+        total = total + w
     out = np.zeros_like(values)
     rows = np.arange(n_t)
     for i, k in enumerate(shifts):
-        out = out + weights[i] * values[np.clip(rows + k, 0, n_t - 1)]
+        out = out + (weights[i] / total) * values[np.clip(rows + k, 0, n_t - 1)]
     return out
 
 

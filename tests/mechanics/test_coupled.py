@@ -52,10 +52,10 @@ def test_coupled_four_bar_against_exudyn_within_half_a_percent(exudyn_runs, i, d
     data, coupled, _ = exudyn_runs
     d = data[did]
     assert coupled.valid[i]
-    for k in DEFL:  # measured 0.10-0.25 % (docs/validation.md)
-        assert nrmse(coupled[k][i], d[k]) < 5e-3, k
-    for k in PATHS:  # measured <= 0.006 %
-        assert _path_error(coupled[k][i], d[k]) < 1e-3, k
+    for k in DEFL:  # measured 0.076-0.26 % (docs/validation.md; the target 0.5 %)
+        assert nrmse(coupled[k][i], d[k]) < 3.5e-3, k
+    for k in PATHS:  # measured <= 0.0066 % (the target 0.1 %)
+        assert _path_error(coupled[k][i], d[k]) < 1.5e-4, k
 
 
 def test_coupling_through_C_is_what_brings_the_deflections_within_half_a_percent(exudyn_runs):
@@ -76,8 +76,8 @@ def test_two_elements_in_the_default_regime_within_1_percent_of_the_converged_co
     fine = fm.simulate_four_bar(x, coupling="coupled", n_elements=16)  # within 5e-7 of 32
     two = fm.simulate_four_bar(x, coupling="coupled")  # defaults: 2 elements, quasi-static, zeta 0.02
     for i in range(x.shape[0]):
-        for k in DEFL:  # measured <= 0.21 %
-            assert nrmse(two[k][i], fine[k][i]) < 1e-2, k
+        for k in DEFL:  # measured <= 0.21 % (the 1 %)
+            assert nrmse(two[k][i], fine[k][i]) < 3e-3, k
         for k in PATHS:
             assert _path_error(two[k][i], fine[k][i]) < 1e-3, k
 
@@ -323,3 +323,51 @@ def test_compiled_chord_shortening_equals_the_numpy_reference(rng):
     length = np.full(5, 0.25)
     for fast, ref in zip(chord_shortening(g0, q, qd, qdd, length), chord_shortening_numpy(g0, q, qd, qdd, length)):
         np.testing.assert_allclose(fast, ref, rtol=1e-13, atol=0)
+
+
+def test_compliance_rates_of_a_smooth_elongation_are_its_derivatives():
+    from flexmech_problems.mechanics._coupled import compliance_rates
+
+    h = 1e-4
+    t = np.arange(0.0, 0.2, h)[:, None]
+    w = 2 * np.pi * np.array([20.0, 80.0])
+    r1, r2 = compliance_rates(np.sin(w * t), np.array([1e-4, 3e-4]), h)
+    inner = slice(50, -50)  # away from the repeated end values
+    # a Gaussian of sigma multiplies a sinusoid by exp(-(w sigma)^2 / 2), here 0.99992 and 0.9886
+    gain = np.exp(-0.5 * (w * np.array([1e-4, 3e-4])) ** 2)
+    np.testing.assert_allclose(r1[inner], gain * w * np.cos(w * t[inner]), rtol=0, atol=2e-3 * w.max())
+    np.testing.assert_allclose(r2[inner], -gain * w**2 * np.sin(w * t[inner]), rtol=0, atol=5e-3 * w.max() ** 2)
+    assert abs(gain[1] - 1) > 1e-2  # the bound above sees the smoothing of the faster one
+
+
+def test_compliance_rates_of_a_design_do_not_depend_on_its_batch(rng):
+    from flexmech_problems.mechanics._coupled import compliance_rates
+
+    values = rng.normal(size=(400, 3))
+    scales = np.array([1e-5, 4e-4, 2e-3])  # radii 1 to 80 samples at h = 0.1 ms
+    batch = compliance_rates(values, scales, 1e-4)
+    for j in range(3):
+        alone = compliance_rates(values[:, j : j + 1], scales[j : j + 1], 1e-4)
+        for b, a in zip(batch, alone):
+            np.testing.assert_array_equal(b[:, j], a[:, 0])
+    # a time scale far below the step leaves the plain difference quotients
+    plain = np.gradient(values[:, 0], 1e-4, edge_order=2)
+    np.testing.assert_array_equal(batch[0][:, 0], plain)
+
+
+@pytest.mark.parametrize("did", ["FB1", "FB2"])
+def test_the_joints_compliance_settles_at_small_steps_only_when_smoothed(did):
+    # unsmoothed (band infinite), the compliance's rates resolve the upper bending modes at
+    # 0.125 ms and the fixed point of an undamped, undeformed run stops settling (measured: FB1
+    # and FB2 masked after 20 passes); smoothed as in the model it settles in 6 (docs/validation.md)
+    from flexmech_problems.mechanics import _coupled
+
+    d = np.load(DATA / f"exudyn_{did}.npz")
+    options = dict(UNDEFORMED, max_step=1.25e-4)
+    r = fm.simulate_four_bar(d["design"][None], coupling="coupled", **options)
+    assert r.valid[0] and r["coupling_passes"][0] <= 8, r["coupling_passes"]
+    for k in DEFL:  # measured 0.08-0.13 % (FB1, FB2)
+        assert nrmse(r[k][0], d[k]) < 2e-3, k
+    with mock.patch.object(_coupled, "COMPLIANCE_BAND", np.inf):
+        raw = fm.simulate_four_bar(d["design"][None], coupling="coupled", **options)
+    assert not raw.valid[0] and "did not settle" in raw.reason[0]

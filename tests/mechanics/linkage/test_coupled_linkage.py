@@ -63,20 +63,30 @@ def case(request):
 
 
 # the Eq. (24) error of each link's midpoint deflection, 8 elements, 1 ms (docs/validation.md
-# section 6): SB1 within the issue's 0.5 %; SB2's link6 (first mode 87.9 Hz, at twice the
-# coupler's 44.8 Hz: driven near resonance by the coupler's chord shortening, undamped) is not
-DEFLECTION_BOUND = {"SB1": {"coupler": 5e-3, "follower": 5e-3, "link5": 5e-3, "link6": 5e-3},
-                    "SB2": {"coupler": 5e-3, "follower": 6e-3, "link5": 5e-3, "link6": 1.7e-2}}
+# section 6; the issue's target 0.5 %): measured SB1 0.050-0.11 %, SB2 0.14-0.32 % (SB2's link6,
+# driven near resonance, 0.26 %: 1.60 % before the joints' compliance was in the model)
+DEFLECTION_BOUND = {"SB1": 1.5e-3, "SB2": 4e-3}
 
 
 def test_coupled_six_bar_against_exudyn(case):
     did, d, r = case
     assert r.valid
-    for link, bound in DEFLECTION_BOUND[did].items():
+    for link in LINKS:
         k = f"{link}_midpoint_deflection"
-        assert nrmse(r[k], d[k]) < bound, (did, k, nrmse(r[k], d[k]))
-    for k in PATHS:  # the issue's 0.1 %: measured <= 0.031 %
-        assert _path_error(r[k], d[k]) < 1e-3, (did, k)
+        assert nrmse(r[k], d[k]) < DEFLECTION_BOUND[did], (did, k, nrmse(r[k], d[k]))
+    for k in PATHS:  # the issue's 0.1 %: measured <= 0.0053 %
+        assert _path_error(r[k], d[k]) < 1e-4, (did, k)
+
+
+def test_the_coupled_six_bar_settles_at_a_small_step_and_stays_within_target():
+    # SB2 at 0.125 ms, undamped from an undeformed start: the joints' compliance resolved on a
+    # fine grid (unsmoothed, the fixed point stops settling there; docs/validation.md section 6)
+    d = np.load(DATA / "exudyn_SB2.npz")
+    r = simulate_six_bar(d["design"], coupling="coupled", **dict(UNDEFORMED, max_step=1.25e-4))
+    assert r.valid and r["coupling_passes"] <= 10, r["coupling_passes"]  # measured 8
+    for link in LINKS:  # measured 0.14-0.26 %
+        k = f"{link}_midpoint_deflection"
+        assert nrmse(r[k], d[k]) < 3.5e-3, (k, nrmse(r[k], d[k]))
 
 
 def test_coupling_brings_every_six_bar_deflection_closer_than_the_substructured_model(case):
@@ -153,7 +163,7 @@ def test_two_elements_in_the_default_regime_within_1_percent_of_the_converged_co
     x = _sb_designs()
     fine = simulate_six_bar(x, coupling="coupled", n_elements=16)  # within 4.1e-7 of 32 (docs)
     two = simulate_six_bar(x, coupling="coupled")  # defaults: 2 elements, quasi-static, zeta 0.02
-    assert _largest(two, fine, DEFL) < 1e-2  # measured 0.165 % (SB1's link5)
+    assert _largest(two, fine, DEFL) < 2.5e-3  # measured 0.165 % (SB1's link5); the issue's 1 %
     for k in PATHS:
         for i in range(x.shape[0]):
             assert _path_error(two[k][i], fine[k][i]) < 1e-3, k
