@@ -194,8 +194,8 @@ def test_undamped_elastic_energy_balance_of_the_coupled_six_bar_closes():
     # integrated over the run equals the change of the elastic kinetic + strain energy of all
     # four links. Measured over the run less 4 steps at each end (the grid's end nodes repeat
     # their neighbours' axial forces, so the coupling's rate there is one-sided: over the whole
-    # run that adds an end error that falls only as h, 1.0e-6 (SB1) and 2.9e-5 (SB2) at 16 us);
-    # inside, the imbalance falls as h^2: 3.7e-5 and 7.8e-5 at 0.25 ms, 1.6e-7 and 1.2e-7 at
+    # run that adds an end error that falls only as h, 1.1e-6 (SB1) and 2.9e-5 (SB2) at 16 us);
+    # inside, the imbalance falls as h^2: 3.7e-5 and 8.2e-5 at 0.25 ms, 1.6e-7 and 1.3e-7 at
     # 16 us, the step of this test (docs/validation.md section 6)
     from flexmech_problems.mechanics._checks import check_time_grid
     from flexmech_problems.mechanics._grid import internal_grid
