@@ -18,12 +18,16 @@ strain energy ``U = 1/2 rho A L (sum omega_b^2 q^2 + sum omega_a^2 q_a^2)``, and
 rigid-body, the chords' extra accelerations and the links' elastic transverse inertia) times the
 pin's velocity. The script prints ``int P dt - (T + U)|_0^t_end`` relative to the range of ``T``
 and to the range of the elastic energy, for the rigid limit (E x 1e6: a check of the script's
-own arithmetic) and the flexible designs, at two steps, and with the inertia of the elastic
-field's frame terms added to the pin forces (``frame_terms``).
+own arithmetic) and the flexible designs, at two steps, and with terms the model's pin forces
+leave out added to them: the inertia of the elastic field's frame terms (``frame_terms``), the
+moment of the links' axial inertia about the bent shape, ``-int w a_e dm`` (``LEVER``), both in
+the model's own fixed point and its links' equations too (``consistent``, ``_consistent_frame``),
+and the inertia of the bent link's second-order axial shift (``FORESHORTENING``).
 """
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from unittest import mock
 
@@ -35,6 +39,7 @@ from flexmech_problems.mechanics._coupled import chord_acceleration
 from flexmech_problems.mechanics._grid import internal_grid
 from flexmech_problems.mechanics._link import combine, end_normal_force
 from flexmech_problems.mechanics.linkage import FOUR_BAR_LINKAGE, SIX_BAR
+from flexmech_problems.mechanics.linkage import _coupled_model
 from flexmech_problems.mechanics.linkage._coupled_model import simulate_chunk_coupled
 from flexmech_problems.mechanics.linkage._dynamics import pin_forces
 from flexmech_problems.mechanics.linkage._kinematics import resolve
@@ -72,7 +77,123 @@ def _quadrature(n_el):
             bb.shapes.T @ lm.geometric[0] @ bb.shapes)
 
 
-def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False):
+def _frame_fields(m, state, quad):
+    """Per flexible link the elastic field at the Gauss points of the state ``q, qd, qdd`` (n_t, m, 1)
+    and the link's rate of rotation, for the frame terms."""
+    xs, ws, psi, dpsi, axr, smat, sfull = quad
+    q, qd, qdd = state
+    mb, ma, flex = m.mb, m.ma, m.flex
+    out = {}
+    for j, nm in enumerate(flex):
+        off = len(flex) * mb + j * ma
+        qb, qdb, qddb = (v[:, j * mb : (j + 1) * mb, 0] for v in (q, qd, qdd))
+        out[nm] = _with_foreshortening(dict(w=qb @ psi.T, wd=qdb @ psi.T, u=q[:, off : off + ma, 0] @ axr.T,
+                                            ud=qd[:, off : off + ma, 0] @ axr.T,
+                                            udd=qdd[:, off : off + ma, 0] @ axr.T),
+                                       qb, qdb, qddb, quad, float(m.data[nm]["L"][0]))
+    return out
+
+
+#: the experiment's third option: the moment of the links' axial inertia about the bent link's
+#: lateral offset w (the lever arm x e + w n of the moment balance about the start pin)
+LEVER = [False]
+
+
+def _lever(f, lk, inner, xs, ws):
+    """int (w / L) a_e dx_hat with a_e the rigid-body axial acceleration plus the elastic one."""
+    a_e = (lk["rigid"]["a0"][inner][:, :1] + lk["rigid"]["a1"][inner][:, :1] * xs + f["udd"])
+    return ((f["w"] / lk["L"][0]) * a_e) @ ws
+
+
+#: the experiment's second option: the bent link's second-order axial shift relative to its chord
+#: (u2, in the kinetic energy) also in the frame inertia of the pin forces
+FORESHORTENING = [False]
+
+
+def _with_foreshortening(f, qb, qdb, qddb, quad, length):
+    if not FORESHORTENING[0]:
+        return f
+    xs, ws, psi, dpsi, axr, smat, sfull = quad
+    s_x = np.einsum("ta,gab,tb->tg", qb, smat, qb)
+    s_xd = 2 * np.einsum("ta,gab,tb->tg", qb, smat, qdb)
+    s_xdd = 2 * (np.einsum("ta,gab,tb->tg", qdb, smat, qdb) + np.einsum("ta,gab,tb->tg", qb, smat, qddb))
+    s1 = np.einsum("ta,ab,tb->t", qb, sfull, qb)[:, None]
+    s1d = 2 * np.einsum("ta,ab,tb->t", qb, sfull, qdb)[:, None]
+    s1dd = 2 * (np.einsum("ta,ab,tb->t", qdb, sfull, qdb) + np.einsum("ta,ab,tb->t", qb, sfull, qddb))[:, None]
+    f = dict(f)
+    f["u"] = f["u"] + (xs * s1 - s_x) / (2 * length)
+    f["ud"] = f["ud"] + (xs * s1d - s_xd) / (2 * length)
+    f["udd"] = f["udd"] + (xs * s1dd - s_xdd) / (2 * length)
+    return f
+
+
+def _consistent_frame(build, quad):
+    """A loop model whose links' equations and pin forces both take the elastic field's frame
+    inertia that the model leaves out (an experiment, not the model): the Coriolis and tangential
+    accelerations along each link (-2 om w' - al w) and its axial centripetal term (-om^2 u) load
+    its axial modes, 2 om u' + al u its bending modes (the bending centripetal term is the model's
+    rotating_frame), and the whole frame inertia enters the pin forces (as ``frame_terms``); both
+    from the previous pass's state, so they converge with the fixed point."""
+    xs, ws, psi, dpsi, axr, smat, sfull = quad
+
+    def patched(linkage, geo, grid, *args):
+        m = build(linkage, geo, grid, *args)
+        plain_solve = m.solve
+        prev = {}
+        inner = slice(1, -1)
+
+        def solve(load, ps, unstable):
+            load = load.copy()
+            if prev:
+                fields = _frame_fields(m, (prev["q"], prev["qd"], prev["qdd"]), quad)
+                for j, nm in enumerate(m.flex):
+                    f = fields[nm]
+                    om, al = m.k["links"][nm]["w"][inner][:, :1], m.k["links"][nm]["al"][inner][:, :1]
+                    a_n = 2 * om * f["ud"] + al * f["u"]
+                    a_e = -(om**2) * f["u"] - 2 * om * f["wd"] - al * f["w"]
+                    off = len(m.flex) * m.mb + j * m.ma
+                    load[inner, j * m.mb : (j + 1) * m.mb, 0] -= (a_n * ws) @ psi
+                    load[inner, off : off + m.ma, 0] -= (a_e * ws) @ axr
+            out = plain_solve(load, ps, unstable)
+            prev.update(q=out[0], qd=out[1], qdd=out[2])
+            return out
+
+        def frame_pin(lk_, kin, moments, resultants, sliders):
+            if prev:
+                fields = _frame_fields(m, (prev["q"], prev["qd"], prev["qdd"]), quad)
+                moments, resultants = dict(moments), dict(resultants)
+                for nm in m.flex:
+                    f, lk = fields[nm], m.data[nm]
+                    om, al = m.k["links"][nm]["w"][inner][:, :1], m.k["links"][nm]["al"][inner][:, :1]
+                    a_n = -(om**2) * f["w"] + 2 * om * f["ud"] + al * f["u"]
+                    a_e = f["udd"] - om**2 * f["u"] - 2 * om * f["wd"] - al * f["w"]
+                    mass = lk["rho_a"] * lk["L"]
+                    pad = lambda v: np.concatenate([v[:1], v, v[-1:]], axis=0)  # noqa: E731 (all nodes)
+                    fn2, fe2 = pad(mass * (a_n @ ws)[:, None]), pad(mass * (a_e @ ws)[:, None])
+                    ss, cc = lk["s"], lk["c"]
+                    moments[nm] = moments[nm] + pad(mass * (a_n @ (ws * xs))[:, None])
+                    if LEVER[0]:
+                        moments[nm] = moments[nm] - pad(mass * _lever(f, lk, inner, xs, ws)[:, None])
+                    rx_, ry_ = resultants[nm]
+                    resultants[nm] = (rx_ - fn2 * ss + fe2 * cc, ry_ + fn2 * cc + fe2 * ss)
+            return pin_forces(lk_, kin, moments, resultants, sliders)
+
+        m.solve = solve
+        m._frame_pin = frame_pin
+        _ACTIVE.append(m)
+        return m
+    return patched
+
+
+_ACTIVE = []
+
+
+def _pin_forces_of_active(*args):
+    # the loop model's first assembly (inside its build, no state yet) takes the plain pin forces
+    return _ACTIVE[-1]._frame_pin(*args) if _ACTIVE else pin_forces(*args)
+
+
+def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=False):
     """(imbalance / range of T, imbalance / range of the elastic energy, range of T (J), range of
     the elastic energy (J)) of one design. ``frame_terms`` adds to the pin forces the inertia of
     the elastic field's centripetal, Coriolis and tangential accelerations (and the axial modes'
@@ -81,8 +202,15 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False):
     grid = internal_grid(dt, n_pre, t.size, max_step)
     geo = resolve(linkage, np.asarray(x, float)[None], {"rho": 2660.0, "E": 71e9 * e_factor, "h": 1.5, "a": 24.0})
     diag = {}
-    with mock.patch.object(_loop_iteration, "PASS_TOLERANCE", 1e-10):  # the fixed point to rounding
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(mock.patch.object(_loop_iteration, "PASS_TOLERANCE", 1e-10))  # to rounding
+        if consistent:
+            frame_terms = True
+            stack.enter_context(mock.patch.object(_coupled_model, "_loop_model",
+                                                  _consistent_frame(_coupled_model._loop_model, _quadrature(N_EL))))
+            stack.enter_context(mock.patch.object(_coupled_model, "pin_forces", _pin_forces_of_active))
         simulate_chunk_coupled(linkage, geo, grid, 26.18, 0.0, N_EL, "elastic", "quasi-static", True, True, diag)
+        _ACTIVE.clear()
     m0, q, qd, qdd, axial = diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"]
     k, data, mb, ma = m0.k, m0.data, m0.mb, m0.ma
     flex = linkage.flexible_links
@@ -112,7 +240,9 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False):
             qa, qda = q[:, off : off + ma, 0], qd[:, off : off + ma, 0]
             wf, wd = qb @ psi.T, qdb @ psi.T  # (n_t, g)
             qdda = qdd[:, off : off + ma, 0]
-            fields[nm] = dict(w=wf, wd=wd, u=qa @ axr.T, ud=qda @ axr.T, udd=qdda @ axr.T)
+            fields[nm] = _with_foreshortening(dict(w=wf, wd=wd, u=qa @ axr.T, ud=qda @ axr.T, udd=qdda @ axr.T),
+                                              qb, qdb, qdd[:, j * mb : (j + 1) * mb, 0],
+                                              (xs, ws, psi, dpsi, axr, smat, sfull), float(L[0]))
             s_x = np.einsum("ta,gab,tb->tg", qb, smat, qb)
             s_xd = 2 * np.einsum("ta,gab,tb->tg", qb, smat, qdb)
             s_1, s_1d = np.einsum("ta,ab,tb->t", qb, sfull, qb), 2 * np.einsum("ta,ab,tb->t", qb, sfull, qdb)
@@ -155,6 +285,8 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False):
                 a_e = f["udd"] - om**2 * f["u"] - 2 * om * f["wd"] - al * f["w"]
                 fn2, fe2 = mass * (a_n @ ws)[:, None], mass * (a_e @ ws)[:, None]
                 moments[nm] = moments[nm] + mass * (a_n @ (ws * xs))[:, None]
+                if LEVER[0]:
+                    moments[nm] = moments[nm] - mass * _lever(f, lk, inner, xs, ws)[:, None]
                 rx_, ry_ = resultants[nm]
                 resultants[nm] = (rx_ - fn2 * ss + fe2 * cc, ry_ + fn2 * cc + fe2 * ss)
     kin_inner = {"links": {nm: {key: (v[inner] if np.ndim(v) == 2 else v) for key, v in kl.items()}
@@ -180,15 +312,24 @@ def main():
     print("| design | E | pin forces | max_step (ms) | imbalance / range of T | imbalance / range of U | "
           "range of T (J) | range of U (J) |")
     print("|---|---|---|---|---|---|---|---|")
+    rows = ((1e6, "x 1e6 (rigid)", "the model's", {}, (2.5e-4,)),
+            (1.0, "71 GPa", "the model's", {}, (2.5e-4, 6.25e-5)),
+            (1.0, "71 GPa", "the model's + frame inertia", dict(frame_terms=True), (2.5e-4,)),
+            (1e6, "x 1e6 (rigid)", "+ frame inertia + lever", dict(frame_terms=True, lever=True), (2.5e-4,)),
+            (1.0, "71 GPa", "+ frame inertia + lever", dict(frame_terms=True, lever=True), (2.5e-4, 6.25e-5)),
+            (1.0, "71 GPa", "+ frame inertia + lever, in the fixed point and the links",
+             dict(consistent=True, lever=True), (2.5e-4,)),
+            (1.0, "71 GPa", "+ frame inertia + lever + foreshortening",
+             dict(frame_terms=True, lever=True, foreshortening=True), (2.5e-4,)))
     for name, linkage, x in cases:
-        for factor, label, frame, steps in ((1e6, "x 1e6 (rigid)", False, (2.5e-4,)),
-                                            (1.0, "71 GPa", False, (2.5e-4, 6.25e-5)),
-                                            (1.0, "71 GPa", True, (2.5e-4,))):
+        for factor, label, forces, options, steps in rows:
             for ms in steps:
-                r_t, r_u, span_t, span_u = balance(linkage, x, ms, factor, frame)
-                forces = "the model's + frame inertia" if frame else "the model's"
+                kw = dict(options)
+                LEVER[0], FORESHORTENING[0] = kw.pop("lever", False), kw.pop("foreshortening", False)
+                r_t, r_u, span_t, span_u = balance(linkage, x, ms, factor, **kw)
                 print(f"| {name} | {label} | {forces} | {ms * 1e3:g} | {r_t:.2e} | {r_u:.2e} | {span_t:.3e} | "
                       f"{span_u:.3e} |")
+    LEVER[0] = FORESHORTENING[0] = False
 
 
 if __name__ == "__main__":
