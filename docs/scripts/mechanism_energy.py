@@ -22,12 +22,15 @@ own arithmetic) and the flexible designs, at two steps, and with terms the model
 leave out added to them: the inertia of the elastic field's frame terms (``frame_terms``), the
 moment of the links' axial inertia about the bent shape, ``-int w a_e dm`` (``LEVER``), both in
 the model's own fixed point and its links' equations too (``consistent``, ``_consistent_frame``),
-and the inertia of the bent link's second-order axial shift (``FORESHORTENING``).
+and the inertia of the bent link's second-order axial shift (``FORESHORTENING``). Last, a table
+of the coupled model against Exudyn (8 elements, 1 ms, undeformed, zeta = 0) with and without
+the first two in its fixed point (``exudyn_table``).
 """
 
 from __future__ import annotations
 
 import contextlib
+import sys
 from pathlib import Path
 from unittest import mock
 
@@ -46,6 +49,7 @@ from flexmech_problems.mechanics.linkage._kinematics import resolve
 from flexmech_problems.mechanics.responses import default_time_grid
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # coupled_six_bar_validation
 DATA = ROOT / "tests" / "data"
 N_EL = 2
 GX, GW = np.polynomial.legendre.leggauss(8)
@@ -330,6 +334,38 @@ def main():
                 print(f"| {name} | {label} | {forces} | {ms * 1e3:g} | {r_t:.2e} | {r_u:.2e} | {span_t:.3e} | "
                       f"{span_u:.3e} |")
     LEVER[0] = FORESHORTENING[0] = False
+    print()
+    exudyn_table()
+
+
+def exudyn_table():
+    """The two pin-force terms (and the links' frame terms) in the model's fixed point against
+    Exudyn: 8 elements, 1 ms, undeformed start, zeta = 0 (the references of docs/validation.md)."""
+    from coupled_six_bar_validation import LINKS, UNDEFORMED, nrmse
+
+    from flexmech_problems.mechanics.linkage import simulate_linkage
+
+    print("| design | the model (coupler, follower[, link5, link6]) | + frame inertia + lever | passes |")
+    print("|---|---|---|---|")
+    for did in ("FB1", "FB2", "FB3", "FB4", "SB1", "SB2"):
+        d = np.load(DATA / f"exudyn_{did}.npz")
+        linkage, links = (SIX_BAR, LINKS) if did.startswith("SB") else (FOUR_BAR_LINKAGE, LINKS[:2])
+        cells, passes = [], []
+        for consistent in (False, True):
+            with contextlib.ExitStack() as stack:
+                if consistent:
+                    LEVER[0] = True
+                    stack.enter_context(mock.patch.object(_coupled_model, "_loop_model", _consistent_frame(
+                        _coupled_model._loop_model, _quadrature(8))))
+                    stack.enter_context(mock.patch.object(_coupled_model, "pin_forces", _pin_forces_of_active))
+                r = simulate_linkage(linkage, d["design"], n_elements=8, max_step=1e-3, coupling="coupled",
+                                     **UNDEFORMED)
+                _ACTIVE.clear()
+                LEVER[0] = False
+            cells.append(", ".join(f"{nrmse(r[f'{nm}_midpoint_deflection'], d[f'{nm}_midpoint_deflection']):.2e}"
+                                   for nm in links))
+            passes.append(str(r["coupling_passes"]))
+        print(f"| {did} | {cells[0]} | {cells[1]} | {' / '.join(passes)} |")
 
 
 if __name__ == "__main__":
