@@ -53,7 +53,8 @@ __all__ = ["LoopLink", "chord_shortening", "chord_shortening_numpy", "joint_moti
 #: has no mass, so what it gives the upper bending modes (kHz) of an undamped run comes back
 #: through the links' inertia and the fixed point diverges once the grid resolves them (measured:
 #: unsmoothed it stops settling at 0.125 ms on FB1, FB2, SB1, SB2); with 4 it settles in 6-8
-#: passes at every step from 4 ms down to 0.0625 ms (docs/validation.md, section 6)
+#: passes at every step from 4 ms down to 0.125 ms (docs/validation.md, section 6; 0.0625 ms
+#: measured on FB3, SB1 and SB2 too)
 COMPLIANCE_BAND = 4.0
 
 
