@@ -38,6 +38,8 @@ from pymoo.core.population import Population
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 from pymoo.util.display.single import SingleObjectiveOutput
 
+from ._evaluator import BulkEvaluator, get_array
+
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -224,6 +226,8 @@ class SingleObjectiveMetaheuristic(Algorithm):
                  **kwargs: Any) -> None:
         if output is None:
             output = SingleObjectiveOutput()
+        # pymoo's Evaluator stores the same values, one individual and key at a time
+        kwargs.setdefault("evaluator", BulkEvaluator())
         super().__init__(output=output, **kwargs)
         if sampling is None:
             sampling = FloatRandomSampling()
@@ -292,14 +296,15 @@ class SingleObjectiveMetaheuristic(Algorithm):
 
     def _cache_pop(self):
         """(Re)build the numpy mirror of ``self.pop``."""
-        X, F, CV = self.pop.get("X", "F", "CV")
+        X, F, CV = (get_array(self.pop, k) for k in ("X", "F", "CV"))
         self._X = np.array(X, dtype=float).reshape(len(self.pop), -1)
         self._F, self._CV = flat_f(F), flat_cv(CV)
 
     @staticmethod
     def _arrays(pop):
-        """``(X, f, cv)`` numpy arrays of an evaluated population (one pass)."""
-        X, F, CV = pop.get("X", "F", "CV")
+        """``(X, f, cv)`` numpy arrays of an evaluated population (``pop.get``'s arrays, read
+        without its per-key lookups)."""
+        X, F, CV = (get_array(pop, k) for k in ("X", "F", "CV"))
         return np.array(X, dtype=float).reshape(len(pop), -1), flat_f(F), flat_cv(CV)
 
     def _replace(self, rows, infills, cand, arrays):

@@ -31,6 +31,9 @@ import numbers
 from math import comb
 
 import numpy as np
+from pymoo.core.evaluator import Evaluator
+
+from ._evaluator import BulkEvaluator
 
 from typing import TYPE_CHECKING
 
@@ -249,11 +252,16 @@ def get_algorithm(name: str, *, pop_size: int = 50, n_obj: int | None = None, **
                               or not isinstance(n_obj, (numbers.Integral, np.integer)) or not 1 <= n_obj <= 10):
         raise ValueError(f"{key}: n_obj must be an integer in [1, 10]; got {_fmt(n_obj)}")
     try:
-        return _build(key, pop_size, n_obj, kwargs)
+        algorithm = _build(key, pop_size, n_obj, kwargs)
     except (ValueError, TypeError):
         raise
     except Exception as exc:  # pymoo raises bare Exceptions for some options (e.g. a DE variant)
         raise ValueError(f"{key}: {exc}") from exc
+    ev = algorithm.evaluator
+    if type(ev) is Evaluator:  # pymoo's default: the same values stored in bulk (ours have it already)
+        algorithm.evaluator = BulkEvaluator(skip_already_evaluated=ev.skip_already_evaluated,
+                                            evaluate_values_of=ev.evaluate_values_of, callback=ev.callback)
+    return algorithm
 
 
 def _build(key, pop_size, n_obj, kwargs):

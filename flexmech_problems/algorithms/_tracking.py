@@ -16,6 +16,7 @@ import numpy as np
 from pymoo.core.callback import Callback
 
 from ._common import is_better
+from ._evaluator import get_array
 
 from typing import TYPE_CHECKING
 
@@ -96,15 +97,17 @@ class BestSoFar(Callback):
         self.best_f: list[float | None] = []
 
     def _candidate(self, pop) -> Best:
-        F = np.atleast_2d(np.asarray(pop.get("F"), dtype=float))
+        # F and CV of every individual pick the best; X, E and G are read from that one only
+        F = np.atleast_2d(np.asarray(get_array(pop, "F"), dtype=float))
         f = F[:, 0] if self.objective_of is None else np.asarray(self.objective_of(F), dtype=float)
-        CV = pop.get("CV")
+        CV = get_array(pop, "CV")
         cv = np.zeros(len(f)) if CV is None else np.asarray(CV, dtype=float).reshape(len(f), -1)[:, 0]
         i = best_index(f, cv)
-        E, G = pop.get("E"), pop.get("G")
-        errors = None if E is None else np.array(np.atleast_2d(E)[i], dtype=float)
-        g = np.array(np.atleast_2d(G)[i], dtype=float) if G is not None and np.size(G) else np.zeros(0)
-        return Best(float(f[i]), float(cv[i]), np.array(pop.get("X")[i], dtype=float), errors, g)
+        ind = pop[i]
+        E, G = ind.data.get("E"), ind.G
+        errors = None if E is None else np.array(E, dtype=float).reshape(-1)
+        g = np.array(G, dtype=float).reshape(-1) if G is not None and np.size(G) else np.zeros(0)
+        return Best(float(f[i]), float(cv[i]), np.array(ind.X, dtype=float), errors, g)
 
     def notify(self, algorithm: Algorithm) -> None:
         """Look at this generation's populations, then record the history entry."""
