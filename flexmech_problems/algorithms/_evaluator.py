@@ -137,24 +137,24 @@ def _fill_cv(inds, G, H):
 
     pymoo's ``calc_cv`` with the default settings is ``np.sum(np.maximum(0.0, G - 0.0))`` plus
     ``np.sum(np.maximum(0.0, |H| - 1e-4))`` (0.0 for an empty row), wrapped as
-    ``np.array([np.array(ieq) + np.array(eq)])``; the element-wise part is done here for the whole
-    batch (the same operation on every element) and each row is summed alone by the same
-    ``np.add.reduce`` that ``np.sum`` calls, so the value is the same to the bit. Individuals
-    with other settings, or whose ``CV`` is already cached (pymoo keeps it), are left alone.
+    ``np.array([np.array(ieq) + np.array(eq)])``. Here the same element-wise operations run on
+    the whole batch and each row is summed by ``np.add.reduce`` along the rows, the reduction
+    ``np.sum`` of one row makes (the same ufunc loop over the same contiguous row; equality with
+    pymoo's own value on adversarial rows is tested in ``tests/algorithms/test_evaluator.py``).
+    Individuals with other settings, or whose ``CV`` is already cached (pymoo keeps a cached
+    one), are left alone.
     """
     n = len(inds)
     cieq = _violations(G, n, _DEFAULT_CONFIG["cv_ieq"]["eps"], False)
     ceq = (np.zeros((n, 0)) if H is None else _violations(H, n, _DEFAULT_CONFIG["cv_eq"]["eps"], True))
     if cieq is None or ceq is None:
         return
+    ieq = np.add.reduce(cieq, axis=1) if cieq.shape[1] else np.zeros(n)
+    cv = ieq + (np.add.reduce(ceq, axis=1) if ceq.shape[1] else np.zeros(n))
     ieq_cfg, eq_cfg = _DEFAULT_CONFIG["cv_ieq"], _DEFAULT_CONFIG["cv_eq"]
-    k_ieq, k_eq = cieq.shape[1], ceq.shape[1]
     for i, ind in enumerate(inds):
         if ind.__dict__.get("_CV", 0) is not None:  # cached already (or a pymoo without the cache)
             continue
         cfg = ind.config
-        if not (cfg.get("cache") and cfg.get("cv_ieq") == ieq_cfg and cfg.get("cv_eq") == eq_cfg):
-            continue
-        a = np.add.reduce(cieq[i]) if k_ieq else 0.0
-        b = np.add.reduce(ceq[i]) if k_eq else 0.0
-        ind.CV = np.array([np.array(a) + np.array(b)])
+        if cfg.get("cache") and cfg.get("cv_ieq") == ieq_cfg and cfg.get("cv_eq") == eq_cfg:
+            ind.CV = cv[i : i + 1].copy()

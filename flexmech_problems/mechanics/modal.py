@@ -69,17 +69,19 @@ def _moments(x: np.ndarray) -> np.ndarray:
         # series I_p = sum_n x^n p! / (n + p + 1)!  (no cancellation for small |x|; 16 terms reach
         # 0.5^16 / 16! ~ 1e-18 there), only where it is needed: the elementwise work on the few
         # small entries is the same, the fixed cost of a small batch much lower
+        # the four orders p are rows of one array (the same element-wise operations as one
+        # order at a time, a quarter of the numpy calls: this series was most of the fixed cost
+        # of a small batch's evaluation)
         xs = x[small]
-        fact = [1.0, 1.0, 2.0, 6.0]
-        for p in range(4):
-            term = np.full(xs.shape, fact[p], dtype=complex)
-            den = np.prod(np.arange(1, p + 2, dtype=float))
-            term = term / den  # p! / (p + 1)!
-            acc = term.copy()
-            for n in range(1, 16):
-                term = term * xs / (n + p + 1)
-                acc = acc + term
-            out[small, p] = acc
+        p = np.arange(4)
+        fact = np.array([1.0, 1.0, 2.0, 6.0])
+        den = np.array([np.prod(np.arange(1, q + 2, dtype=float)) for q in range(4)])
+        term = np.broadcast_to(fact.astype(complex)[:, None], (4, xs.size)) / den[:, None]  # p! / (p + 1)!
+        acc = term.copy()
+        for n in range(1, 16):
+            term = term * xs / (n + p + 1).astype(complex)[:, None]
+            acc = acc + term
+        out[small] = acc.T
     return out
 
 
