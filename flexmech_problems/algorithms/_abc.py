@@ -23,9 +23,9 @@ References
 from __future__ import annotations
 
 import numpy as np
-from pymoo.core.population import Population
 
 from ._common import SingleObjectiveMetaheuristic, feasibility_first_argsort, is_better
+from ._evaluator import new_population
 
 from typing import TYPE_CHECKING
 
@@ -336,7 +336,7 @@ class ABC(SingleObjectiveMetaheuristic):
         if self.phase == "employed" and len(self._scouts) > 0:
             V[self._scouts] = self._random_uniform(len(self._scouts))
         self._sources = sources
-        return Population.new(X=self._repair(V))
+        return new_population(self._repair(V))
 
     def _advance(self, infills=None, **kwargs):
         assert infills is not None, "ABC uses ask-and-tell: 'infills' must be provided"

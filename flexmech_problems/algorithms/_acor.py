@@ -17,6 +17,7 @@ import numpy as np
 from pymoo.core.population import Population
 
 from ._common import SingleObjectiveMetaheuristic, feasibility_first_argsort
+from ._evaluator import new_population
 
 from typing import TYPE_CHECKING
 
@@ -195,7 +196,7 @@ class ACOR(SingleObjectiveMetaheuristic):
 
     def _infill(self):
         X = sample_ants(self._X, self.weights, self.xi, self.n_ants, self.random_state)
-        return Population.new(X=self._repair(X))
+        return new_population(self._repair(X))
 
     def _advance(self, infills=None, **kwargs):
         assert infills is not None, "ACOR uses ask-and-tell: 'infills' must be provided"

@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from pymoo.core.population import Population
     from pymoo.core.problem import Problem
 
-__all__ = ["BulkEvaluator", "get_array"]
+__all__ = ["BulkEvaluator", "get_array", "new_population"]
 
 # the constraint-violation settings pymoo's Individual uses unless given others: CV is then
 # sum(max(0, G)) + sum(max(0, |H| - 1e-4)); only these are computed in bulk
@@ -48,6 +48,25 @@ def get_array(pop: Population, key: str) -> np.ndarray:
     if hasattr(Individual, key):
         return np.array([getattr(ind, key) for ind in pop])
     return np.array([ind.data.get(key) for ind in pop])
+
+
+def new_population(X: np.ndarray) -> Population:
+    """``Population.new(X=X)`` for a 2-d array of designs: the same individuals (each ``X`` a
+    copy of its row), made without ``Population.set``'s per-individual checks.
+
+    Examples
+    --------
+    >>> new_population(np.zeros((3, 2)))[0].X
+    array([0., 0.])
+    """
+    from pymoo.core.population import Population
+
+    if not (isinstance(X, np.ndarray) and X.ndim == 2):
+        return Population.new(X=X)
+    inds = [Individual() for _ in range(X.shape[0])]
+    for ind, row in zip(inds, X):
+        ind.X = row.copy()  # Population.set copies a view, and every row of X is one
+    return Population.__new__(Population, inds)
 
 
 def _rows(values, n):
@@ -152,9 +171,9 @@ def _fill_cv(inds, G, H):
     ieq = np.add.reduce(cieq, axis=1) if cieq.shape[1] else np.zeros(n)
     cv = ieq + (np.add.reduce(ceq, axis=1) if ceq.shape[1] else np.zeros(n))
     ieq_cfg, eq_cfg = _DEFAULT_CONFIG["cv_ieq"], _DEFAULT_CONFIG["cv_eq"]
-    for i, ind in enumerate(inds):
+    for ind, v in zip(inds, cv.tolist()):  # Python floats: the same values, cheaper to wrap
         if ind.__dict__.get("_CV", 0) is not None:  # cached already (or a pymoo without the cache)
             continue
         cfg = ind.config
         if cfg.get("cache") and cfg.get("cv_ieq") == ieq_cfg and cfg.get("cv_eq") == eq_cfg:
-            ind.CV = cv[i : i + 1].copy()
+            ind.CV = np.array([v])

@@ -28,7 +28,6 @@ References
 from __future__ import annotations
 
 import numpy as np
-from pymoo.core.population import Population
 
 from ._common import (
     SingleObjectiveMetaheuristic,
@@ -36,6 +35,7 @@ from ._common import (
     is_better,
     parameterless_cost,
 )
+from ._evaluator import new_population
 
 from typing import TYPE_CHECKING
 
@@ -370,7 +370,7 @@ class ICA(SingleObjectiveMetaheuristic):
         Xn = assimilate(X[cols], X_imp, self.beta, self.gamma, rng)
         Xn, _ = revolve(Xn, self.revolution_rate_, self.xl, self.xu, rng)
         self._colonies = cols
-        return Population.new(X=self._repair(Xn))
+        return new_population(self._repair(Xn))
 
     def _advance(self, infills=None, **kwargs):
         assert infills is not None, "ICA uses ask-and-tell: 'infills' must be provided"

@@ -20,6 +20,8 @@ import copy
 
 import numpy as np
 
+from ._evaluator import get_array
+
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -59,10 +61,10 @@ def _requested(algorithm, pop):
     ev = algorithm.evaluator
     keys = tuple(ev.evaluate_values_of)
     if ev.skip_already_evaluated:
-        idx = [i for i, ind in enumerate(pop) if not all(k in ind.evaluated for k in keys)]
+        idx = [i for i, ind in enumerate(pop) if not ind.evaluated.issuperset(keys)]
     else:
         idx = list(range(len(pop)))
-    return keys, pop[idx].get("X") if idx else None
+    return keys, get_array(pop[idx], "X") if idx else None
 
 
 def run_lockstep(problem: Problem, algorithms: Sequence[Algorithm], termination: Any,

@@ -26,9 +26,9 @@ References
 from __future__ import annotations
 
 import numpy as np
-from pymoo.core.population import Population
 
 from ._common import SingleObjectiveMetaheuristic
+from ._evaluator import new_population
 
 from typing import TYPE_CHECKING
 
@@ -323,7 +323,7 @@ class SA(SingleObjectiveMetaheuristic):
 
     def _infill(self):
         X = propose(self._X, self.step, self.random_state)
-        return Population.new(X=self._repair(X))
+        return new_population(self._repair(X))
 
     def _first_temperatures(self, f_cur, cv_cur, f_new, cv_new):
         feas = (cv_cur <= 0) & (cv_new <= 0)
