@@ -116,6 +116,13 @@ def as_design_array(x, names, units, what="design"):
         )
     if arr.shape[0] == 0:
         raise ValueError(f"{what} array is empty (shape {arr.shape})")
+    # one test of the whole array (the per-column loop below only names the first offender)
+    if not (np.isfinite(arr).all() and (arr > 0).all()):
+        _first_bad_design(arr, names, units, what)
+    return arr, single
+
+
+def _first_bad_design(arr, names, units, what):
     for j, (name, unit) in enumerate(zip(names, units)):
         col = arr[:, j]
         bad = ~np.isfinite(col) | (col <= 0)
@@ -124,7 +131,6 @@ def as_design_array(x, names, units, what="design"):
             raise ValueError(
                 f"{name} ({unit}) must be finite and > 0; got {fmt(col[i])} in {what} row {i}"
             )
-    return arr, single
 
 
 def _kind(name, unit):
@@ -133,10 +139,27 @@ def _kind(name, unit):
     return unit
 
 
+def _bounds_of(table, names, units):
+    """``(low, high)`` arrays of a range table (NUMERIC_RANGE, PLAUSIBLE_RANGE) for columns
+    ``names``/``units``, built once per combination."""
+    key = (id(table), tuple(names), tuple(units))
+    hit = _BOUNDS.get(key)
+    if hit is None:
+        pairs = [table[_kind(n, u)] for n, u in zip(names, units)]
+        hit = _BOUNDS[key] = (np.array([p[0] for p in pairs], dtype=float), np.array([p[1] for p in pairs], dtype=float))
+    return hit
+
+
+_BOUNDS: dict = {}
+
+
 def numeric_range_mask(x, names, units):
     """Rows of ``x`` (N, n_var) inside :data:`NUMERIC_RANGE` and, for the others, why not."""
     ok = np.ones(x.shape[0], dtype=bool)
     reason = np.full(x.shape[0], "", dtype=object)
+    lo, hi = _bounds_of(NUMERIC_RANGE, names, units)
+    if x.ndim == 2 and x.shape[1] == lo.size and not ((x < lo) | (x > hi)).any():
+        return ok, reason  # every row inside: nothing to name (the common case, one test)
     for j, (name, unit) in enumerate(zip(names, units)):
         lo, hi = NUMERIC_RANGE[_kind(name, unit)]
         out = (x[:, j] < lo) | (x[:, j] > hi)
@@ -173,6 +196,9 @@ def warn_implausible(values, names, units, stacklevel=3):
     order of ``names``/``units``. The first offending value of each variable is named.
     """
     arr = np.atleast_2d(np.asarray(values, dtype=float))
+    lo, hi = _bounds_of(PLAUSIBLE_RANGE, names, units)
+    if arr.ndim == 2 and arr.shape[1] == lo.size and not ((arr < lo) | (arr > hi)).any():
+        return  # every value plausible (the common case, one test)
     notes = []
     for j, (name, unit) in enumerate(zip(names, units)):
         lo, hi = PLAUSIBLE_RANGE[_kind(name, unit)]
@@ -238,6 +264,23 @@ def check_time_grid(t):
     Returns ``(t, dt, n_pre)`` where ``n_pre`` is the number of output steps from 0 to ``t[0]``.
     A grid stored in single precision (float32) is checked to its own precision.
     """
+    # a float64 grid checked before (a problem passes its own at every evaluation): the same
+    # answer without the checks, keyed by its values
+    key = t.tobytes() if type(t) is np.ndarray and t.dtype == np.float64 and t.ndim == 1 else None
+    if key is not None and key in _GRIDS_CHECKED:
+        return (t, *_GRIDS_CHECKED[key])
+    out = _check_time_grid(t)
+    if key is not None:
+        if len(_GRIDS_CHECKED) >= 64:  # bounded: a few grids per process in practice
+            _GRIDS_CHECKED.clear()
+        _GRIDS_CHECKED[key] = out[1:]
+    return out
+
+
+_GRIDS_CHECKED: dict = {}
+
+
+def _check_time_grid(t):
     raw = t
     try:
         t = _real_array(t, "t (s)")

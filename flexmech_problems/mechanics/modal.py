@@ -52,6 +52,13 @@ _HERMITE = np.array(
 )
 
 
+# the constants of the small-argument series of _moments, per order p = 0..3 (rows): p!, (p + 1)!
+# and the divisors n + p + 1 (exact in floating point; complex as the series divides by them)
+_SERIES_FACT = np.array([1.0, 1.0, 2.0, 6.0], dtype=complex)[:, None]
+_SERIES_DEN = np.array([1.0, 2.0, 6.0, 24.0])[:, None]
+_SERIES_DIV = (np.arange(16)[:, None] + np.arange(4)[None, :] + 1).astype(complex)[:, :, None]
+
+
 def _moments(x: np.ndarray) -> np.ndarray:
     """``I_p(x) = integral_0^1 e^{x (1 - u)} u^p du`` for p = 0..3, shape ``x.shape + (4,)``."""
     x = np.asarray(x, dtype=complex)
@@ -73,13 +80,10 @@ def _moments(x: np.ndarray) -> np.ndarray:
         # order at a time, a quarter of the numpy calls: this series was most of the fixed cost
         # of a small batch's evaluation)
         xs = x[small]
-        p = np.arange(4)
-        fact = np.array([1.0, 1.0, 2.0, 6.0])
-        den = np.array([np.prod(np.arange(1, q + 2, dtype=float)) for q in range(4)])
-        term = np.broadcast_to(fact.astype(complex)[:, None], (4, xs.size)) / den[:, None]  # p! / (p + 1)!
+        term = np.broadcast_to(_SERIES_FACT, (4, xs.size)) / _SERIES_DEN  # p! / (p + 1)!
         acc = term.copy()
         for n in range(1, 16):
-            term = term * xs / (n + p + 1).astype(complex)[:, None]
+            term = term * xs / _SERIES_DIV[n]
             acc = acc + term
         out[small] = acc.T
     return out
