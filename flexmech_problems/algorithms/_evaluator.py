@@ -72,13 +72,13 @@ def new_population(X: np.ndarray) -> Population:
 def _rows(values, n):
     """The per-individual values of ``Population.set``: one item per individual, a view copied
     (pymoo copies views so that an individual does not keep the whole batch alive)."""
+    if not (hasattr(values, "__len__") and not isinstance(values, str)):
+        return [values] * n
+    if len(values) != n:  # pymoo's own message
+        raise Exception("Population Set Attribute Error: Number of values and population size do not match!")
     if isinstance(values, np.ndarray) and values.ndim >= 2:
         return [row.copy() for row in values]  # every row of a 2-d array is a view
-    if hasattr(values, "__len__") and not isinstance(values, str):
-        if len(values) != n:
-            raise Exception("Population Set Attribute Error: Number of values and population size do not match!")
-        return [v.copy() if isinstance(v, np.ndarray) and not v.flags["OWNDATA"] else v for v in values]
-    return [values] * n
+    return [v.copy() if isinstance(v, np.ndarray) and not v.flags["OWNDATA"] else v for v in values]
 
 
 class BulkEvaluator(Evaluator):

@@ -136,3 +136,15 @@ def test_a_users_evaluator_is_kept():
     mine = Mine()
     assert get_algorithm("DE", pop_size=10, evaluator=mine).evaluator is mine
     assert get_algorithm("ICA", pop_size=10, evaluator=mine).evaluator is mine
+
+
+def test_a_result_of_the_wrong_length_is_refused_as_pymoo_refuses_it():
+    class Short(Mixed):
+        def _evaluate(self, x, out, *args, **kwargs):
+            super()._evaluate(x, out, *args, **kwargs)
+            out["E"] = out["E"][:-1]
+
+    X = np.random.default_rng(3).uniform(-1, 1, (5, 3))
+    for ev in (Evaluator(), BulkEvaluator()):
+        with pytest.raises(Exception, match="Number of values and population size do not match"):
+            _evaluated(ev, Short(), X)
