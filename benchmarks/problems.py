@@ -42,14 +42,14 @@ def main(argv=None):
         p.evaluate(x[:4])
         t_eval = best_time(lambda: p.evaluate(x, return_values_of=["F", "G", "E"]), args.repeat)
         t_sim = best_time(lambda: _engine(p, x), args.repeat)
-        print(f"{name:32s} {t_eval * 1e3:14.1f} {t_sim * 1e3:12.1f} {t_eval / t_sim - 1:9.1%}")
+        print(f"{name:32s} {t_eval * 1e3:14.3f} {t_sim * 1e3:12.3f} {t_eval / t_sim - 1:9.1%}")
     for opts in ({"geometric_stiffness": True, "rotating_frame": True},):
         p = fm.get_problem("slider-crank-combined", **opts, slider="elastic")
         x = p.xl + (p.xu - p.xl) * rng.random((args.pop, p.n_var))
         p.evaluate(x[:4])
         t_eval = best_time(lambda: p.evaluate(x, return_values_of=["F", "G", "E"]), args.repeat)
         t_sim = best_time(lambda: _engine(p, x), args.repeat)
-        print(f"{'slider-crank-combined (full)':32s} {t_eval * 1e3:14.1f} {t_sim * 1e3:12.1f} {t_eval / t_sim - 1:9.1%}")
+        print(f"{'slider-crank-combined (full)':32s} {t_eval * 1e3:14.3f} {t_sim * 1e3:12.3f} {t_eval / t_sim - 1:9.1%}")
     if args.runs:
         from pymoo.algorithms.soo.nonconvex.de import DE
         from pymoo.optimize import minimize
