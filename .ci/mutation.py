@@ -2,23 +2,34 @@
 
     python .ci/mutation.py run [PACKAGE ...]      # mutate and test, then print the scores
                                                   # (resumes: only mutants not yet detected run;
-                                                  # --sample N: N of them drawn at random)
+                                                  # --sample N: N of the mutants not yet run,
+                                                  # drawn at random per package, and the score
+                                                  # of the whole package estimated from them)
     python .ci/mutation.py score [PACKAGE ...]    # the scores of what has run so far
     python .ci/mutation.py survivors [PACKAGE ...]  # surviving mutants not listed as equivalent
     python .ci/mutation.py changed --base REF     # only the library files changed since REF
 
-PACKAGE is one of mechanics, synthesis, problems, algorithms (default: all four). The score of a
+PACKAGE is one of mechanics, synthesis, problems, algorithms, suite (default: all five). The score of a
 package is detected / (checked - equivalent): detected = killed + timeout, checked = every
 mutant that ran (survivors and mutants no test reaches count against the score), equivalent =
 the mutants listed in the "Equivalent mutants" table of docs/testing.md (backquoted names).
 ``changed`` exits 1 when a mutant of a changed file survives and is not listed as equivalent.
 mutmut keeps its results in mutants/, so an interrupted run resumes where it stopped.
+
+Where a whole package does not fit the time there is, ``run PACKAGE --sample N`` draws N of
+the package's mutants that have not run yet (a seeded uniform draw, kept in
+mutants/flexmech-sample.json so that a resumed run finishes the same sample) and ``score`` then
+also prints an estimate of the whole package's score: stratified, with the mutants checked
+before the draw counted exactly and the not-yet-run rest (the frame) represented by the sample,
+with a 95 % Wilson interval for the frame's detected fraction carried through.
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
+import json
+import math
 import re
 import subprocess
 import sys
@@ -26,10 +37,11 @@ from collections import Counter
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("mechanics", "synthesis", "problems", "algorithms")
+PACKAGES = ("mechanics", "synthesis", "problems", "algorithms", "suite")
 DOC = ROOT / "docs" / "testing.md"
 DETECTED = ("killed", "timeout", "caught by type check")
 UNCHECKED = ("not checked", "check was interrupted by user", "skipped")
+SAMPLE = ROOT / "mutants" / "flexmech-sample.json"
 
 
 def mutmut(*args, capture=False):
@@ -66,7 +78,7 @@ def package_of(name):
 def score(packages, prefixes=None):
     st, eq = statuses(), equivalent()
     stale = sorted(n for n in eq if n not in st or st[n] in DETECTED)
-    rows = []
+    rows, estimates = [], []
     header = f"{'package':12s} {'mutants':>7s} {'checked':>7s} {'killed':>6s} {'timeout':>7s} " \
              f"{'survived':>8s} {'no tests':>8s} {'equiv.':>6s} {'score':>7s}"
     print(header)
@@ -79,13 +91,82 @@ def score(packages, prefixes=None):
         denom = len(checked) - n_eq
         pct = f"{100.0 * detected / denom:6.1f}%" if denom else "     -"
         rows.append((pkg, len(names), len(checked)))
+        est = estimate(pkg, st, eq) if prefixes is None else None
+        if est:
+            estimates.append(est)
         print(f"{pkg:12s} {len(names):7d} {len(checked):7d} {c['killed']:6d} {c['timeout']:7d} "
               f"{c['survived']:8d} {c['no tests']:8d} {n_eq:6d} {pct:>7s}"
               + ("" if len(checked) == len(names) else f"   ({len(names) - len(checked)} not run yet)"))
+    for line in estimates:
+        print(line)
     if stale:
         print(f"\n{len(stale)} names of docs/testing.md's equivalent list are no longer surviving "
               f"mutants (the code changed: renumber them): {', '.join(stale[:5])}{' ...' if len(stale) > 5 else ''}")
     return rows
+
+
+def wilson(k, n, z=1.96):
+    """95 % Wilson score interval of a proportion of ``k`` in ``n``."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def load_sample():
+    return json.loads(SAMPLE.read_text(encoding="utf-8")) if SAMPLE.exists() else {}
+
+
+def draw_sample(pkg, st, n, seed):
+    """The package's stored sample, or a new seeded draw of ``n`` of its not-yet-run mutants."""
+    samples = load_sample()
+    if pkg in samples:
+        return samples[pkg]["names"]
+    frame = sorted(name for name, s in st.items() if package_of(name) == pkg and s in UNCHECKED)
+    import random
+
+    names = sorted(random.Random(f"{seed}:{pkg}").sample(frame, min(n, len(frame))))
+    samples[pkg] = {"seed": seed, "frame": frame, "names": names}
+    SAMPLE.write_text(json.dumps(samples, indent=1), encoding="utf-8")
+    return names
+
+
+def estimate(pkg, st, eq):
+    """A line estimating the whole package's score from its sample, or None.
+
+    Stratified: the mutants not in the sample's frame (those checked before the draw, and any
+    made since) are counted exactly where they have run; the frame's detected and equivalent
+    fractions come from the sample. The interval carries the Wilson interval of the detected
+    fraction (the score grows monotonically with it) and treats the equivalent fraction as known.
+    """
+    info = load_sample().get(pkg)
+    if not info:
+        return None
+    frame = set(info["frame"]) & set(st)
+    sample = [n for n in info["names"] if n in st and st[n] not in UNCHECKED]
+    if not sample:
+        return f"{pkg}: sample of {len(info['names'])} drawn, none run yet"
+    outside = [n for n in st if package_of(n) == pkg and n not in frame and st[n] not in UNCHECKED]
+    d_out = sum(st[n] in DETECTED for n in outside)
+    e_out = sum(n in eq and st[n] not in DETECTED for n in outside)
+    k = sum(st[n] in DETECTED for n in sample)
+    e = sum(n in eq and st[n] not in DETECTED for n in sample)
+    n = len(sample)
+    n_frame = len(frame)
+
+    def sc(p):
+        denom = len(outside) - e_out + n_frame * (1 - e / n)
+        return 100.0 * (d_out + n_frame * p) / denom if denom else float("nan")
+
+    lo, hi = wilson(k, n)
+    unrun = sum(1 for m in st if package_of(m) == pkg and st[m] in UNCHECKED and m not in frame)
+    return (f"{pkg}: whole-package estimate {sc(k / n):.1f} % (95 % interval {sc(lo):.1f}-{sc(hi):.1f} %): "
+            f"{len(outside)} mutants checked outside the sample's frame ({d_out} detected, {e_out} "
+            f"equivalent) + a sample of {n} of the {n_frame} in the frame ({k} detected, {e} "
+            f"equivalent, {len(info['names']) - n} of the sample not run yet)"
+            + (f"; {unrun} mutants made after the draw not run" if unrun else ""))
 
 
 def survivors(packages, prefixes=None):
@@ -196,11 +277,10 @@ def main(argv=None):
             if not known:
                 todo = [f"flexmech_problems.{p}.*" for p in packages]
             elif a.sample:
-                # a seeded uniform sample: an unbiased estimate of the score where the whole
-                # run does not fit the time there is (the table says how many ran)
-                import random
-
-                todo = sorted(random.Random(a.seed).sample(sorted(todo), min(a.sample, len(todo))))
+                # a seeded uniform sample of what has not run: an unbiased estimate of the
+                # score where the whole run does not fit the time there is (score prints it)
+                todo = [m for p in packages for m in draw_sample(p, known, a.sample, a.seed)
+                        if known.get(m) in UNCHECKED]
             if todo:
                 rc = mutmut("run", *extra, *todo)
     if a.command == "run" and rc:
