@@ -120,17 +120,23 @@ def load_sample():
 
 
 def draw_sample(pkg, st, n, seed):
-    """The package's stored sample, or a new seeded draw of ``n`` of its not-yet-run mutants."""
-    samples = load_sample()
-    if pkg in samples:
-        return samples[pkg]["names"]
-    frame = sorted(name for name, s in st.items() if package_of(name) == pkg and s in UNCHECKED)
-    import random
+    """The first ``n`` of a seeded random order of the package's not-yet-run mutants.
 
-    names = sorted(random.Random(f"{seed}:{pkg}").sample(frame, min(n, len(frame))))
-    samples[pkg] = {"seed": seed, "frame": frame, "names": names}
+    The order is drawn once and kept (mutants/flexmech-sample.json): a resumed run finishes the
+    same sample, and a later ``--sample`` with a larger ``n`` extends it with the next mutants of
+    the same order, so any prefix is a uniform sample of the frame.
+    """
+    samples = load_sample()
+    info = samples.get(pkg)
+    if info is None:
+        frame = sorted(name for name, s in st.items() if package_of(name) == pkg and s in UNCHECKED)
+        import random
+
+        order = random.Random(f"{seed}:{pkg}").sample(frame, len(frame))
+        info = samples[pkg] = {"seed": seed, "frame": frame, "order": order, "n": 0}
+    info["n"] = max(info["n"], min(n, len(info["order"])))
     SAMPLE.write_text(json.dumps(samples, indent=1), encoding="utf-8")
-    return names
+    return info["order"][: info["n"]]
 
 
 def estimate(pkg, st, eq):
@@ -145,9 +151,10 @@ def estimate(pkg, st, eq):
     if not info:
         return None
     frame = set(info["frame"]) & set(st)
-    sample = [n for n in info["names"] if n in st and st[n] not in UNCHECKED]
+    names = info["order"][: info["n"]]
+    sample = [n for n in names if n in st and st[n] not in UNCHECKED]
     if not sample:
-        return f"{pkg}: sample of {len(info['names'])} drawn, none run yet"
+        return f"{pkg}: sample of {len(names)} drawn, none run yet"
     outside = [n for n in st if package_of(n) == pkg and n not in frame and st[n] not in UNCHECKED]
     d_out = sum(st[n] in DETECTED for n in outside)
     e_out = sum(n in eq and st[n] not in DETECTED for n in outside)
@@ -165,7 +172,7 @@ def estimate(pkg, st, eq):
     return (f"{pkg}: whole-package estimate {sc(k / n):.1f} % (95 % interval {sc(lo):.1f}-{sc(hi):.1f} %): "
             f"{len(outside)} mutants checked outside the sample's frame ({d_out} detected, {e_out} "
             f"equivalent) + a sample of {n} of the {n_frame} in the frame ({k} detected, {e} "
-            f"equivalent, {len(info['names']) - n} of the sample not run yet)"
+            f"equivalent, {len(names) - n} of the sample not run yet)"
             + (f"; {unrun} mutants made after the draw not run" if unrun else ""))
 
 
