@@ -145,7 +145,8 @@ def estimate(pkg, st, eq):
     Stratified: the mutants not in the sample's frame (those checked before the draw, and any
     made since) are counted exactly where they have run; the frame's detected and equivalent
     fractions come from the sample. The interval carries the Wilson interval of the detected
-    fraction (the score grows monotonically with it) and treats the equivalent fraction as known.
+    fraction among the sample's non-equivalent mutants (the score grows monotonically with it)
+    and treats the equivalent fraction as known.
     """
     info = load_sample().get(pkg)
     if not info:
@@ -163,13 +164,18 @@ def estimate(pkg, st, eq):
     n = len(sample)
     n_frame = len(frame)
 
-    def sc(p):
-        denom = len(outside) - e_out + n_frame * (1 - e / n)
-        return 100.0 * (d_out + n_frame * p) / denom if denom else float("nan")
+    # the frame's non-equivalent mutants, estimated; p: their detected fraction
+    n_ne = n - e
+    frame_ne = n_frame * n_ne / n
 
-    lo, hi = wilson(k, n)
+    def sc(p):
+        denom = len(outside) - e_out + frame_ne
+        return 100.0 * (d_out + frame_ne * p) / denom if denom else float("nan")
+
+    lo, hi = wilson(k, n_ne)
+    mid = k / n_ne if n_ne else float("nan")
     unrun = sum(1 for m in st if package_of(m) == pkg and st[m] in UNCHECKED and m not in frame)
-    return (f"{pkg}: whole-package estimate {sc(k / n):.1f} % (95 % interval {sc(lo):.1f}-{sc(hi):.1f} %): "
+    return (f"{pkg}: whole-package estimate {sc(mid):.1f} % (95 % interval {sc(lo):.1f}-{sc(hi):.1f} %): "
             f"{len(outside)} mutants checked outside the sample's frame ({d_out} detected, {e_out} "
             f"equivalent) + a sample of {n} of the {n_frame} in the frame ({k} detected, {e} "
             f"equivalent, {len(names) - n} of the sample not run yet)"

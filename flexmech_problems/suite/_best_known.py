@@ -72,7 +72,8 @@ def polish(problem: Problem, x: Sequence[float], *, maxiter: int = 200) -> tuple
     to [0, 1]. For the design problems the material column stays in its material's interval.
 
     Returns ``(f, x, evaluations)``: the polished design when it is feasible and better, else
-    the start.
+    the start; an end that violates a constraint by rounding only is moved back towards the
+    start, by at most 1e-6 of the step, until it is feasible.
     """
     from scipy.optimize import minimize
 
@@ -104,6 +105,16 @@ def polish(problem: Problem, x: Sequence[float], *, maxiter: int = 200) -> tuple
                    options={"maxiter": maxiter, "ftol": 1e-15, "eps": 1e-7})
     x1 = xl + np.clip(res.x, 0, 1) * span
     f1, _ = feasible_best(problem, x1[None])
+    if f1 is None and f0 is not None:
+        # SLSQP stops on an active constraint, where rounding can leave G a few ulps above 0:
+        # step back towards the feasible start until the end is feasible too (measured on a
+        # constrained quadratic, tests/suite/test_best_known_tools.py: G = +9e-16 at the optimum)
+        for back in (1e-12, 1e-10, 1e-8, 1e-6):
+            xb = x1 + back * (x0 - x1)
+            f1, _ = feasible_best(problem, xb[None])
+            if f1 is not None:
+                x1 = xb
+                break
     if f1 is not None and (f0 is None or f1 < f0):
         return f1, x1, count[0]
     return (f0 if f0 is not None else np.inf), x0, count[0]
