@@ -408,3 +408,24 @@ def test_moead_is_not_offered_for_constrained_problems():
     assert "MOEAD" not in fm.list_algorithms(problem=fm.get_problem("four-bar-combined"))
     with pytest.raises(ValueError, match="MOEAD .*does not handle constraints.*NSGA2 or NSGA3"):
         minimize(problem, get_algorithm("MOEAD", n_obj=3, pop_size=6), ("n_gen", 1), seed=1)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: ACOR(archive_size=1), "ACOR needs archive_size >= 2"),
+    (lambda: ACOR(n_ants=0), "ACOR needs n_ants >= 1"),
+    (lambda: ABC(pop_size=3), "ABC needs pop_size >= 4 (at least two food sources)"),
+    (lambda: ABC(modification_rate=1.5), "modification_rate must be None or in (0, 1]"),
+    (lambda: SA(pop_size=0), "SA needs pop_size >= 1"),
+    (lambda: SA(chi0=1.0), "chi0 must be in (0, 1)"),
+    (lambda: ICA(pop_size=1), "ICA needs pop_size >= 2"),
+])
+def test_bad_parameters_are_refused_with_their_range(make, message):
+    with pytest.raises(ValueError) as info:
+        make()
+    assert str(info.value) == message
+
+
+def test_the_smallest_allowed_settings_run():
+    for algorithm in (ACOR(archive_size=2, n_ants=1), ABC(pop_size=4), SA(pop_size=1), ICA(pop_size=2)):
+        res = minimize(Sphere(n_var=3), algorithm, ("n_evals", 40), seed=1)
+        assert res.algorithm.evaluator.n_eval >= 40 and np.isfinite(res.F).all()
