@@ -102,8 +102,9 @@ class BestSoFar(Callback):
         cv = np.zeros(len(f)) if CV is None else np.asarray(CV, dtype=float).reshape(len(f), -1)[:, 0]
         i = best_index(f, cv)
         E, G = pop.get("E"), pop.get("G")
-        errors = None if E is None else np.array(np.atleast_2d(E)[i], dtype=float)
-        g = np.array(np.atleast_2d(G)[i], dtype=float) if G is not None and np.size(G) else np.zeros(0)
+        # one row per individual also when a problem gives one error or constraint as a scalar
+        errors = None if E is None else np.array(np.asarray(E, dtype=float).reshape(len(f), -1)[i])
+        g = np.array(np.asarray(G, dtype=float).reshape(len(f), -1)[i]) if G is not None and np.size(G) else np.zeros(0)
         return Best(float(f[i]), float(cv[i]), np.array(pop.get("X")[i], dtype=float), errors, g)
 
     def notify(self, algorithm: Algorithm) -> None:
