@@ -13,11 +13,11 @@ from flexmech_problems.problems import registry as problems
 def registries_restored():
     """Snapshot the registries, run the body, restore them."""
     saved = (dict(mechanisms._REGISTRY), dict(mechanisms._ALIASES), dict(problems._REGISTRY),
-             dict(problems._CLASSES), set(problems._PAPER), set(problems._FROM_FILES))
+             set(problems._PAPER), set(problems._FROM_FILES))
     try:
         yield
     finally:
-        for target, value in zip((mechanisms._REGISTRY, mechanisms._ALIASES, problems._REGISTRY, problems._CLASSES,
+        for target, value in zip((mechanisms._REGISTRY, mechanisms._ALIASES, problems._REGISTRY,
                                   problems._PAPER, problems._FROM_FILES), saved):
             target.clear()
             target.update(value)

@@ -51,9 +51,8 @@ def register_problem_provider(prefix: str, factory: Any) -> None:
 #: These are the options every mechanism shares; :func:`paper_model` adds the slider's.
 PAPER_MODEL = {k: v for k, v in MODEL_PRESETS["paper"].items() if k != "slider"}
 
-#: per mechanism: the single-objective and the multi-objective synthesis class; the problems'
-#: names come from the mechanism's spec ("<mechanism>-<term>", "-combined", "-multi")
-_CLASSES: dict[str, tuple[type[SynthesisProblem], type[SynthesisProblem]]] = {}
+#: problem name -> (class, its arguments, mechanism); the names come from the mechanism's spec
+#: ("<mechanism>-<term>", "-combined", "-multi")
 _REGISTRY: dict[str, tuple[type[SynthesisProblem], dict[str, Any], str]] = {}
 #: the mechanisms whose problems :func:`list_problems` lists by default (the paper's benchmark)
 _PAPER: set[str] = set()
@@ -81,7 +80,6 @@ def register_problems(mechanism: str, single: type[SynthesisProblem], multi: typ
     without ``everything``).
     """
     spec = get_mechanism(mechanism)
-    _CLASSES[spec.name] = (single, multi)
     for key in [k for k, v in _REGISTRY.items() if v[2] == spec.name]:  # a linkage registered again
         del _REGISTRY[key]
     extra = dict(arguments or {})
