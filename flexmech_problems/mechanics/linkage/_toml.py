@@ -132,6 +132,8 @@ def linkage_from_dict(data: dict, source: str = "linkage") -> Linkage:
     for i, v in enumerate(data["variables"]):
         key = f"variables[{i}]"
         kw = table(v, key, Variable)
+        if "name" in kw and (not isinstance(kw["name"], str) or not kw["name"].strip()):
+            fail(f"{key}.name", kw["name"], "a non-empty string")
         if "kind" in kw and kw["kind"] not in KINDS:
             fail(f"{key}.kind", kw["kind"], f"one of {', '.join(KINDS)}")
         if "bounds" in kw:

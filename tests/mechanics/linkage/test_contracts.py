@@ -81,3 +81,41 @@ def test_six_bar_simulator_passes_its_grid_and_defaults_to_two_elements():
         np.testing.assert_array_equal(r[k], two[k])
     three = simulate_six_bar(np.atleast_2d(x), t, n_elements=3)
     assert not np.array_equal(r["coupler_midpoint_deflection"], three["coupler_midpoint_deflection"])
+
+
+def test_more_toml_errors_name_the_key_and_the_file(tmp_path):
+    cases = [
+        (("links", 0, "rho"), float("inf"), r"links\[0\]\.rho = .* is not allowed: a finite number"),
+        (("links", 0, "a"), True, r"links\[0\]\.a = .* is not allowed: a number"),
+        (("links", 0, "flexible"), "yes", r"links\[0\]\.flexible = .*yes.* is not allowed: true or false$"),
+        (("grounds", 2, "y"), [1, 2], r"grounds\[2\]\.y = \[1, 2\] is not allowed: a number"),
+        (("crank", "length"), None, r"crank\.length = .* is not allowed: a number"),
+    ]
+    for path, value, pattern in cases:
+        data = _data()
+        node = data
+        for k in path[:-1]:
+            node = node[k]
+        node[path[-1]] = value
+        with pytest.raises(ValueError, match=pattern):
+            linkage_from_dict(data)
+    data = _data()
+    data["variables"] = []
+    with pytest.raises(ValueError, match=r"^linkage: variables = \[\] is not allowed: a non-empty array of tables"):
+        linkage_from_dict(data)
+    # a file's errors start with its path
+    bad = tmp_path / "bad.toml"
+    bad.write_text((LINKAGES / "four_bar_slider.toml").read_text(encoding="utf-8").replace('name = "l5"', 'name = 5'),
+                   encoding="utf-8")
+    with pytest.raises(ValueError, match=rf"^{str(bad)!s}: variables\[4\]\.name = 5 is not allowed: a non-empty string$"):
+        load_linkage(bad)
+
+
+def test_file_options_and_the_declared_defaults():
+    data = _data()
+    assert linkage_from_dict(data).joint_force_correction is True
+    data["joint_force_correction"] = False
+    assert linkage_from_dict(data).joint_force_correction is False
+    spec = linkage_mechanism(USER)
+    assert {k: spec.parameters[k] for k in ("rho", "E", "h", "a")} == {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0}
+    assert spec.plot_panels[0].label == "paths" and spec.plot_panels[0].unit == "m"

@@ -72,6 +72,12 @@ def test_link_rates_are_the_derivatives_of_the_angles(runs, link):
     np.testing.assert_allclose(c["c"] ** 2 + c["s"] ** 2, 1.0, rtol=1e-12)
 
 
+def test_the_crank_turns_at_the_constant_rate(runs):
+    crank = runs[1]["links"][linkage_from_dict(SPEC).crank.link]
+    np.testing.assert_array_equal(crank["w"], np.full_like(crank["w"], OMEGA))
+    np.testing.assert_array_equal(crank["al"], np.zeros_like(crank["w"]))
+
+
 def test_slider_moves_along_its_inclined_guide(runs):
     m, c, p = (r["sliders"]["S"] for r in runs)
     ux, uy = np.cos(np.deg2rad(30.0)), np.sin(np.deg2rad(30.0))
