@@ -2,6 +2,8 @@
 candidate's range unless told otherwise, and the implausible-input warning pointing at the
 caller's line, like the numpy simulators'."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -28,6 +30,7 @@ def test_the_default_normalisation_is_the_candidates():
                               slider_crank_errors(SC, None, targets, "target")["errors"])
 
 
+@pytest.mark.skipif("MUTANT_UNDER_TEST" in os.environ, reason="mutmut's trampolines add call frames")
 def test_implausible_input_warnings_point_at_the_caller():
     x = FB.copy()
     x[1, 2] = 1e300  # outside the range the model can compute
