@@ -292,10 +292,11 @@ def main(argv=None):
             elif a.sample:
                 # a seeded uniform sample of what has not run: an unbiased estimate of the
                 # score where the whole run does not fit the time there is (score prints it)
-                # (a sampled mutant that survived runs again: tests may have been added since)
+                # (a sampled mutant that survived runs again: tests may have been added since;
+                # a listed equivalent one runs only when it has no verdict yet)
                 eq = equivalent()
                 todo = [m for p in packages for m in draw_sample(p, known, a.sample, a.seed)
-                        if known.get(m) not in DETECTED and m not in eq]
+                        if known.get(m) not in DETECTED and (m not in eq or known.get(m) in UNCHECKED)]
             if todo:
                 rc = mutmut("run", *extra, *todo)
     if a.command == "run" and rc:
