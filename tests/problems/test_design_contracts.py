@@ -85,3 +85,12 @@ def test_a_problem_provider_serves_its_prefix_and_bad_prefixes_are_refused():
     for bad in ("", None, 3):
         with pytest.raises(ValueError, match=rf"^prefix must be a non-empty string; got {bad!r}$"):
             registry.register_problem_provider(bad, factory)
+
+
+def test_a_box_the_mechanism_does_not_declare_is_asked_for_by_name():
+    from flexmech_problems.problems._base import _require_box
+
+    with pytest.raises(ValueError) as info:
+        _require_box(("l1", "x6", "y6"), ("mm", "mm", "mm"), np.array([1.0, np.nan, np.nan]))
+    assert str(info.value) == ("bounds: no box for x6 [mm], y6 [mm] (the mechanism declares none); give "
+                               "bounds={name: (low, high)} for them")

@@ -116,3 +116,15 @@ def test_equivalent_designs_cover_a_wide_box():
     lo, hi = np.log(undetermined_ranges(p, x)["rho"])
     assert hi - lo > 1.0
     assert rho.min() < lo + 0.15 * (hi - lo) and rho.max() > hi - 0.15 * (hi - lo)
+
+
+def test_constraints_are_clipped_to_the_infeasible_value():
+    """A ratio of absurd lengths gives a huge but finite G; the problems clip every constraint to
+    +-INFEASIBLE_ERROR (1e3) so that a violation stays a finite, comparable number."""
+    import warnings
+
+    p = fm.get_problem("slider-crank-combined")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the implausible-input warning of the 1e6 mm crank
+        G = p.evaluate(np.array([[1e6, 1e-1, 2660.0, 71e9, 1.5, 24.0]]), return_values_of=["G"])
+    assert G[0, 0] == INFEASIBLE_ERROR  # l2 / l3 - 1 = 1e7 without the clip

@@ -336,6 +336,11 @@ def _validate(lk: Linkage) -> None:
             v = getattr(spec, prop)
             if v is not None:
                 value(v, f"link {spec.name!r} {prop}", (kind,))
+    rigid = {spec.name for spec in lk.links if not spec.flexible}
+    if dyad_links and dyad_links <= rigid:
+        # the engine's responses are the flexible links' (modal) ones; a rigid linkage has none
+        raise ValueError(f"{where}: every dyad link is rigid ({', '.join(link_names[1:])}); at least one must be "
+                         f"flexible (flexible = true, the default)")
     unused = [n for n in names if n not in used]
     if unused:
         raise ValueError(f"{where}: design variables {unused} are used by no dimension")

@@ -119,3 +119,11 @@ def test_file_options_and_the_declared_defaults():
     spec = linkage_mechanism(USER)
     assert {k: spec.parameters[k] for k in ("rho", "E", "h", "a")} == {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0}
     assert spec.plot_panels[0].label == "paths" and spec.plot_panels[0].unit == "m"
+
+
+def test_a_linkage_without_a_flexible_link_is_refused():
+    data = _data()
+    data["links"] = [{"name": n, "flexible": False} for n in ("coupler", "follower", "slider_link")]
+    with pytest.raises(ValueError, match=r"^linkage: linkage 'four-bar-slider': every dyad link is rigid \(coupler, "
+                                         r"follower, slider_link\); at least one must be flexible"):
+        linkage_from_dict(data)
