@@ -27,44 +27,46 @@ def available() -> bool:
     return _numba is not None
 
 
-def _coupling_at_py(pc, dpc, gm, n_geo, node, cm, cdm):  # pragma: no mutate block (numba)
+def _coupling_at_py(pc, dpc, gt, n_geo, mb, node, cm, cdm):  # pragma: no mutate block (numba)
     # per link block (coupler, follower) C = sum_j p_j G_j at a grid node, and its rate; each
     # entry summed over j in ascending order (the order of Coupling.matrix): the dense geometric
-    # matrices without a branch (so the loop vectorises), the rotating-frame identity (the last
-    # column, if any) on the diagonal only
-    mb = gm.shape[1]
-    rot = gm.shape[0] > n_geo
+    # matrices without a branch, the rotating-frame identity (the last column, if any) on the
+    # diagonal only. Stored transposed and flat (cm[lk, b * mb + a] is C[a, b]; gt[jj] is G_jj so) and
+    # built with the entries innermost, so that this loop and _apply2's vectorise (SIMD across
+    # entries and rows): every entry adds the same products in the same order from 0.0 as the
+    # entry-by-entry sum did, so the results are bit-identical to it
+    ne = gt.shape[1]
+    rot = gt.shape[0] > n_geo
     for lk in range(2):
-        for a in range(mb):
-            for b in range(mb):
-                acc = 0.0
-                accd = 0.0
-                for jj in range(n_geo):
-                    acc += pc[node, lk, jj] * gm[jj, a, b]
-                    accd += dpc[node, lk, jj] * gm[jj, a, b]
-                cm[lk, a, b] = acc
-                cdm[lk, a, b] = accd
-            if rot:
-                cm[lk, a, a] += pc[node, lk, n_geo]
-                cdm[lk, a, a] += dpc[node, lk, n_geo]
+        for e in range(ne):
+            cm[lk, e] = 0.0
+            cdm[lk, e] = 0.0
+        for jj in range(n_geo):
+            p, dp = pc[node, lk, jj], dpc[node, lk, jj]
+            for e in range(ne):
+                cm[lk, e] += p * gt[jj, e]
+                cdm[lk, e] += dp * gt[jj, e]
+        if rot:
+            for a in range(mb):
+                cm[lk, a * mb + a] += pc[node, lk, n_geo]
+                cdm[lk, a * mb + a] += dpc[node, lk, n_geo]
 
 
-def _apply2_py(cm, cdm, q, qd, c, cd):  # pragma: no mutate block (numba)
-    # c = C q and c' = C' q + C q' on both bending blocks (offsets 0 and mb); zero elsewhere
+def _apply2_py(cm, cdm, mb, q, qd, c, cd):  # pragma: no mutate block (numba)
+    # c = C q and c' = C' q + C q' on both bending blocks (offsets 0 and mb); zero elsewhere.
+    # Rows innermost on the transposed matrices (vectorisable); each row still adds its products
+    # in column order from 0.0
     for i in range(c.shape[0]):
         c[i] = 0.0
         cd[i] = 0.0
-    mb = cm.shape[1]
     for lk in range(2):
         o = lk * mb
-        for a in range(mb):
-            acc = 0.0
-            accd = 0.0
-            for b in range(mb):
-                acc += cm[lk, a, b] * q[o + b]
-                accd += cdm[lk, a, b] * q[o + b] + cm[lk, a, b] * qd[o + b]
-            c[o + a] = acc
-            cd[o + a] = accd
+        for b in range(mb):
+            qb = q[o + b]
+            qdb = qd[o + b]
+            for a in range(mb):
+                c[o + a] += cm[lk, b * mb + a] * qb
+                cd[o + a] += cdm[lk, b * mb + a] * qb + cm[lk, b * mb + a] * qdb
 
 
 def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp):  # pragma: no mutate block (numba)
@@ -114,7 +116,7 @@ def _block_matrix_py(src, gm, mb, om2, amat, diag):  # pragma: no mutate block (
             amat[i, i] += om2[i]
 
 
-def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo, has_c, q0, qd0, h,
+def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0, qd0, h,
                   r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):  # pragma: no mutate block (numba)
     # one design's PECE propagation (the recurrences of modal._kernel_py, the coupling from one
     # matrix per link and node); keeps q at the output times and, per link, the elastic
@@ -134,8 +136,8 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
         c0[i] = 0.0
         cd0[i] = 0.0
     if has_c:
-        _coupling_at(pc, dpc, gm, n_geo, 1, cm, cdm)
-        _apply2(cm, cdm, qk, qdk, c0, cd0)
+        _coupling_at(pc, dpc, gt, n_geo, mb, 1, cm, cdm)
+        _apply2(cm, cdm, mb, qk, qdk, c0, cd0)
     for k in range(n_out):
         if k > 0:
             for i in range(m):
@@ -157,15 +159,15 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
                     pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
                     qk[i] = pi / wd[n, i]
                     qdk[i] = pr + s2r[n, i] * qk[i]
-                _coupling_at(pc, dpc, gm, n_geo, k + 1, cm, cdm)
-                _apply2(cm, cdm, qk, qdk, c1, cd1)
+                _coupling_at(pc, dpc, gt, n_geo, mb, k + 1, cm, cdm)
+                _apply2(cm, cdm, mb, qk, qdk, c1, cd1)
                 for i in range(m):
                     b1 = h * cd1[i]
                     zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - wcr[n, i, 3] * b1
                     zi[i] = zci[i] - wci[n, i, 2] * c1[i] - wci[n, i, 3] * b1
                     qk[i] = zi[i] / wd[n, i]
                     qdk[i] = zr[i] + s2r[n, i] * qk[i]
-                _apply2(cm, cdm, qk, qdk, c0, cd0)
+                _apply2(cm, cdm, mb, qk, qdk, c0, cd0)
             else:
                 for i in range(m):
                     zr[i] = zcr[i]
@@ -275,8 +277,13 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
     cd0 = np.empty(m)
     c1 = np.empty(m)
     cd1 = np.empty(m)
-    cm = np.empty((2, mb, mb))
-    cdm = np.empty((2, mb, mb))
+    cm = np.empty((2, mb * mb))
+    cdm = np.empty((2, mb * mb))
+    gt = np.empty((gm.shape[0], mb * mb))  # the coupling matrices transposed and flat, for _coupling_at
+    for jj in range(gm.shape[0]):
+        for a in range(mb):
+            for b in range(mb):
+                gt[jj, b * mb + a] = gm[jj, a, b]
     kmat = np.empty((mb, mb))
     den = np.empty(2)
     lens = np.empty(2)
@@ -399,7 +406,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
         scale = DIVERGENCE_SCALE * min(l3, l4)
         correct = geo and not unstable  # this pass's accelerations correct the axial forces
         _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-        peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo, has_c, q0,
+        peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0,
                           qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1,
                           cm, cdm, correct)
         if geo and not unstable:
@@ -422,7 +429,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _fill_geo(pc, ncoef, den, True, n_geo)
                 _rates(pc, dpc, h)
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo,
+                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
                                   c0, cd0, c1, cd1, cm, cdm, False)
                 if not peak <= scale:  # the correction tipped it over
@@ -432,7 +439,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _fill_geo(pc, ncoef, den, False, n_geo)
                 _rates(pc, dpc, h)
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, n_geo,
+                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
                                   c0, cd0, c1, cd1, cm, cdm, False)
         buckles[n] = unstable
