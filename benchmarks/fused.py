@@ -1,6 +1,6 @@
 """The fused slider-crank kernel against the numpy path and a minimal fused loop, on one core.
 
-Run:  python benchmarks/fused.py [--repeat 7] [--batch 1000] [--memory 100000]
+Run:  python benchmarks/fused.py [--repeat 7] [--batch 1000] [--memory 100000] [--clock cpu]
 
 Prints the machine (CPU model, cores) and, at one batch size, the designs/s of
 
@@ -33,6 +33,7 @@ import os  # noqa: E402
 import platform  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
+import time  # noqa: E402
 
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
@@ -225,13 +226,21 @@ def _minimal(loop, x, target, grid_times, h, n_t, omega=26.18, zeta=0.02):
     return out
 
 
-def _interleaved(runs, n, repeat):
+def _interleaved(runs, n, repeat, clock=None):
     """designs/s of each of ``runs`` (name -> callable on n designs): the best of ``repeat`` rounds,
-    each round timing every callable once in turn, so that all see the same load on a shared machine."""
+    each round timing every callable once in turn, so that all see the same load on a shared machine;
+    on the wall clock (``clock`` None) or on ``clock`` (``time.process_time``: the process's CPU
+    time, which time slices lost to other jobs do not disturb)."""
     best = {name: float("inf") for name in runs}
     for _ in range(repeat):
         for name, f in runs.items():
-            best[name] = min(best[name], best_time(f, 1))
+            if clock is None:
+                b = best_time(f, 1)
+            else:
+                t0 = clock()
+                f()
+                b = clock() - t0
+            best[name] = min(best[name], b)
     return {name: n / b for name, b in best.items()}
 
 
@@ -260,11 +269,15 @@ def main(argv=None):
     ap.add_argument("--memory", type=int, default=100000, help="designs for the memory check (0: skip)")
     ap.add_argument("--memory-reference", action="store_true",
                     help="also measure the memory of the numpy path (FLEXMECH_FUSED=0) on the same designs")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="time on the wall clock or the process's CPU time (on a shared machine)")
     args = ap.parse_args(argv)
     n = args.batch
+    clock = None if args.clock == "wall" else time.process_time
     print(f"{_cpu()}, {os.cpu_count()} logical cores; python {platform.python_version()}, numpy "
           f"{np.__version__}, numba {numba.__version__}; threads pinned to 1 "
-          f"(NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS')}); batch {n}")
+          f"(NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS')}); batch {n}; {args.clock} clock; "
+          f"load average {os.getloadavg()[0]:.1f}")
     rng = np.random.default_rng(7)
     rate = {}
     for label, opts in (("paper preset", PAPER), ("default model", {})):
@@ -314,7 +327,7 @@ def main(argv=None):
                 runs[name] = minimal
         for f in runs.values():
             f()
-        row = _interleaved(runs, n, args.repeat)
+        row = _interleaved(runs, n, args.repeat, clock)
         # the numpy set-up the kernel and the minimal loops share: the modal weights of every design
         r0 = fm.simulate_slider_crank(x, p.t, **p.model_options)
         w = 2 * np.pi * np.concatenate([r0["bending_frequencies"], r0["axial_frequencies"]], axis=1).T
