@@ -110,3 +110,47 @@ def test_fused_rows_do_not_depend_on_their_batch():
         one = four_bar_errors(x[i : i + 1], None, targets)
         for k in ("valid", "errors") + RATIOS:
             np.testing.assert_array_equal(one[k][0], whole[k][i], err_msg=k)
+
+
+def test_coupling_matrices_equal_the_entry_by_entry_sums_bit_for_bit():
+    # the kernel stores C = sum_j p_j G_j transposed and flat and builds and applies it with the
+    # entries innermost (vectorisable); each entry must still be the sum, in ascending j from 0.0,
+    # of the products (the rotating-frame identity on the diagonal afterwards), and each row of
+    # C q the sum over columns in order: written out here entry by entry in plain Python floats
+    from flexmech_problems.mechanics import _fused_four_bar_kernel as k
+    from flexmech_problems.mechanics.beam import bending_basis
+
+    rng = np.random.default_rng(12)
+    geo = bending_basis(2).geometric
+    n_geo, mb = geo.shape[0], geo.shape[1]
+    gm = np.concatenate([geo, np.eye(mb)[None]])
+    gt = np.ascontiguousarray(gm.transpose(0, 2, 1).reshape(gm.shape[0], mb * mb))
+    pc = rng.standard_normal((5, 2, n_geo + 1)) * 10.0 ** rng.integers(-6, 6, (5, 2, n_geo + 1))
+    dpc = rng.standard_normal(pc.shape) * 1e2
+    cm, cdm = np.empty((2, mb * mb)), np.empty((2, mb * mb))
+    q, qd = rng.standard_normal(2 * mb + 1), rng.standard_normal(2 * mb + 1)
+    c, cd = np.empty(2 * mb + 1), np.empty(2 * mb + 1)
+    for node in range(pc.shape[0]):
+        k._coupling_at(pc, dpc, gt, n_geo, mb, node, cm, cdm)
+        k._apply2(cm, cdm, mb, q, qd, c, cd)
+        for lk in range(2):
+            ref, refd = np.empty((mb, mb)), np.empty((mb, mb))
+            for a in range(mb):
+                for b in range(mb):
+                    acc = accd = 0.0
+                    for jj in range(n_geo):
+                        acc += float(pc[node, lk, jj]) * float(gm[jj, a, b])
+                        accd += float(dpc[node, lk, jj]) * float(gm[jj, a, b])
+                    ref[a, b], refd[a, b] = acc, accd
+                ref[a, a] += pc[node, lk, n_geo]
+                refd[a, a] += dpc[node, lk, n_geo]
+            assert np.array_equal(cm[lk].reshape(mb, mb).T, ref)
+            assert np.array_equal(cdm[lk].reshape(mb, mb).T, refd)
+            o = lk * mb
+            for a in range(mb):
+                acc = accd = 0.0
+                for b in range(mb):
+                    acc += ref[a, b] * q[o + b]
+                    accd += refd[a, b] * q[o + b] + ref[a, b] * qd[o + b]
+                assert c[o + a] == acc and cd[o + a] == accd
+        assert c[-1] == 0.0 and cd[-1] == 0.0

@@ -91,3 +91,35 @@ def test_fused_rows_do_not_depend_on_their_batch():
         one = slider_crank_errors(x[i : i + 1], None, targets)
         for k in ("valid", "rod_buckling_ratio", "rod_deflection_ratio", "errors"):
             np.testing.assert_array_equal(one[k][0], whole[k][i], err_msg=k)
+
+
+def test_flat_coupling_route_is_bit_identical_to_the_entry_by_entry_one():
+    # the kernel builds C = sum_j p_j G_j and applies it on the transposed, flattened matrices
+    # without a test per entry (so the loops vectorise); for finite coefficients that must give
+    # the same bits as the entry-by-entry route that skips zero entries (kept for the others)
+    from flexmech_problems.mechanics import _fused_slider_crank as k
+    from flexmech_problems.mechanics.beam import bending_basis
+
+    rng = np.random.default_rng(11)
+    for n_el in (2, 3):
+        geo = bending_basis(n_el).geometric
+        mb = geo.shape[1]
+        gm = np.ascontiguousarray(np.concatenate([geo, np.eye(mb)[None]]))  # + the rotating frame
+        gt = np.ascontiguousarray(gm.transpose(0, 2, 1).reshape(gm.shape[0], mb * mb))
+        pc = rng.standard_normal((9, gm.shape[0])) * 10.0 ** rng.integers(-8, 8, (9, gm.shape[0]))
+        dpc = rng.standard_normal(pc.shape) * 1e3
+        pc[2] = 0.0  # a node without axial force: zeros and signed zeros through both routes
+        pc[3, 0] = -0.0
+        cm, cdm = np.empty((mb, mb)), np.empty((mb, mb))
+        ct, cdt = np.empty(mb * mb), np.empty(mb * mb)
+        for node in range(pc.shape[0]):
+            k._coupling_at(pc, dpc, gm, node, cm, cdm)
+            k._coupling_flat(pc, dpc, gt, node, ct, cdt)
+            np.testing.assert_array_equal(ct.reshape(mb, mb).T.view(np.int64), cm.view(np.int64))
+            np.testing.assert_array_equal(cdt.reshape(mb, mb).T.view(np.int64), cdm.view(np.int64))
+            q, qd = rng.standard_normal(mb + 2), rng.standard_normal(mb + 2)
+            c_a, cd_a, c_b, cd_b = (np.full(mb + 2, np.nan) for _ in range(4))
+            k._apply1(cm, cdm, q, qd, c_a, cd_a)
+            k._apply_flat(ct, cdt, mb, q, qd, c_b, cd_b)
+            np.testing.assert_array_equal(c_b.view(np.int64), c_a.view(np.int64))
+            np.testing.assert_array_equal(cd_b.view(np.int64), cd_a.view(np.int64))
