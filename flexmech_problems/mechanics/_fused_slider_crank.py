@@ -566,7 +566,8 @@ if _numba is not None:
     _propagate = _njit(_propagate_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _screen = _slider_rates = _apply1 = _coupling_at = _coupling_flat = _apply_flat = _solve = _start = _propagate = _kernel = None
+    _screen = _slider_rates = _apply1 = _coupling_at = _solve = _start = _propagate = _kernel = None
+    _coupling_flat = _apply_flat = None
 
 
 # ---------------------------------------------------------------------------------------------
