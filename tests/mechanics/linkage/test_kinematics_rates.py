@@ -72,8 +72,12 @@ def test_link_rates_are_the_derivatives_of_the_angles(runs, link):
     np.testing.assert_allclose(c["c"] ** 2 + c["s"] ** 2, 1.0, rtol=1e-12)
 
 
-def test_the_crank_turns_at_the_constant_rate(runs):
-    crank = runs[1]["links"][linkage_from_dict(SPEC).crank.link]
+def test_the_crank_turns_at_the_constant_rate():
+    # its own call, not the module fixture's: a mutation tool maps a fixture's calls to the first
+    # test that builds it only
+    lk = linkage_from_dict(SPEC)
+    geo = resolve(lk, X, {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0})
+    crank = linkage_kinematics(lk, geo, np.linspace(0.0, 0.2, 9)[:, None], OMEGA)["links"][lk.crank.link]
     np.testing.assert_array_equal(crank["w"], np.full_like(crank["w"], OMEGA))
     np.testing.assert_array_equal(crank["al"], np.zeros_like(crank["w"]))
 
