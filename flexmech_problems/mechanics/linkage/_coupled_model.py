@@ -44,7 +44,7 @@ from ..stress import link_mass
 from ._dynamics import pin_forces
 from ._kinematics import linkage_kinematics
 from ._model import RRP, Linkage
-from ._outputs import flexible_link_outputs
+from ._outputs import flexible_link_outputs, joint_outputs
 
 __all__ = ["simulate_chunk_coupled", "check_coupled"]
 
@@ -259,18 +259,7 @@ def simulate_chunk_coupled(linkage: Linkage, geo: dict, grid, omega, zeta, n_el,
         out[f"{nm}_midpoint"] = np.stack([tr(px), tr(py)], axis=-1)
         flexible_link_outputs(out, nm, lk, qb, w_mid, u_rel, fp.axial[i][node], bb, n_el, m0.omegas_b[i],
                               m0.omegas_a[i], fp.ratios[i][0], omega)
-    ck = linkage.crank
-    th2 = k["th2"][node]
-    pvx, pvy = k["joints"][ck.pivot]["p"]
-    cpx, cpy = k["joints"][ck.joint]["p"]
-    out[f"{ck.link}_midpoint"] = np.stack([tr(0.5 * (pvx[node] + cpx[node])), tr(0.5 * (pvy[node] + cpy[node]))], -1)
-    for d in linkage.dyads:
-        jx, jy = k["joints"][d.joint]["p"]
-        dx, dy = disp[d.joint]
-        out[f"joint_{d.joint}"] = np.stack([tr(jx[node] + dx), tr(jy[node] + dy)], axis=-1)
-        fx, fy = forces[d.joint]
-        out[f"joint_{d.joint}_force"] = np.stack([tr(fx[node]), tr(fy[node])], axis=-1)
-    out["crank_angle"] = tr(np.broadcast_to(th2, (th2.shape[0], n)))
+    joint_outputs(out, linkage, k, node, disp, forces, n)
     out["coupling_passes"] = fp.passes
     out["_buckles"] = fp.unstable
     out["_diverges"] = fp.unstable & ~fp.statically

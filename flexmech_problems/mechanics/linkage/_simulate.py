@@ -36,7 +36,7 @@ from ..stress import link_mass
 from ._dynamics import joint_accelerations, joint_displacements, pin_forces
 from ._kinematics import linkage_kinematics
 from ._model import RRP, Linkage
-from ._outputs import flexible_link_outputs
+from ._outputs import flexible_link_outputs, joint_outputs
 
 __all__ = ["simulate_chunk"]
 
@@ -274,24 +274,14 @@ def simulate_chunk(linkage: Linkage, geo: dict, grid, omega, zeta, n_el, slider,
         out[f"{nm}_midpoint"] = np.stack([tr(px), tr(py)], axis=-1)
         flexible_link_outputs(out, nm, lk, qb, w_mid, u_lin + shortening / length, lk["N"][node], bb, n_el,
                               omegas_b[i], omegas_a[i], ratios[i][0], omega)
-    ck = linkage.crank
-    th2 = k["th2"][node]  # (n_t, 1): the same for every design
-    pvx, pvy = k["joints"][ck.pivot]["p"]
-    cpx, cpy = k["joints"][ck.joint]["p"]
-    out[f"{ck.link}_midpoint"] = np.stack([tr(0.5 * (pvx[node] + cpx[node])), tr(0.5 * (pvy[node] + cpy[node]))], -1)
+    joint_outputs(out, linkage, k, node, disp, forces, n)
     for d in linkage.dyads:
-        jx, jy = k["joints"][d.joint]["p"]
-        dx, dy = disp[d.joint]
-        out[f"joint_{d.joint}"] = np.stack([tr(jx[node] + dx), tr(jy[node] + dy)], axis=-1)
-        fx, fy = forces[d.joint]
-        out[f"joint_{d.joint}_force"] = np.stack([tr(fx[node]), tr(fy[node])], axis=-1)
         if isinstance(d, RRP):
             sl = k["sliders"][d.joint]
             s_el, sd_el, sdd_el = shift.get(d.joint, (0.0, 0.0, 0.0))
             out[f"{d.joint}_position"] = tr(sl["s"][node] + s_el)
             out[f"{d.joint}_velocity"] = tr(sl["sd"][node] + sd_el)
             out[f"{d.joint}_acceleration"] = tr(sl["sdd"][node] + sdd_el)
-    out["crank_angle"] = tr(np.broadcast_to(th2, (th2.shape[0], n)))
     out["_buckles"] = unstable
     out["_diverges"] = unstable & ~statically
     return out
