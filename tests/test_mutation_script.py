@@ -94,3 +94,40 @@ def test_equivalent_names_are_read_from_their_section_only(mutation, tmp_path):
         """)
     assert mutation.equivalent() == {"flexmech_problems.mechanics.beam.x_f__mutmut_2",
                                      "flexmech_problems.problems._base.xǁSynthesisProblemǁdescribe__mutmut_11"}
+
+
+def test_wilson_interval_against_known_values(mutation):
+    # Wilson 95 % intervals (Newcombe 1998, Table I: 81/263 -> 0.2553-0.3662; 0/10 -> 0-0.2775)
+    lo, hi = mutation.wilson(81, 263)
+    assert lo == pytest.approx(0.2553, abs=1e-4) and hi == pytest.approx(0.3662, abs=1e-4)
+    lo, hi = mutation.wilson(0, 10)
+    assert lo == 0.0 and hi == pytest.approx(0.2775, abs=1e-4)
+    assert mutation.wilson(0, 0) == (0.0, 1.0)
+
+
+def test_the_sample_is_a_kept_prefix_of_one_seeded_order(mutation, tmp_path):
+    (tmp_path / "mutants").mkdir()
+    mutation.SAMPLE = tmp_path / "mutants" / "flexmech-sample.json"
+    st = {f"flexmech_problems.problems.m.x_f__mutmut_{i}": "not checked" for i in range(50)}
+    st["flexmech_problems.problems.m.x_f__mutmut_99"] = "killed"  # already run: not in the frame
+    first = mutation.draw_sample("problems", st, 10, seed=0)
+    assert len(first) == 10 and len(set(first)) == 10 and "flexmech_problems.problems.m.x_f__mutmut_99" not in first
+    # a larger sample extends the same order; a new seed does not redraw a kept sample
+    more = mutation.draw_sample("problems", st, 25, seed=7)
+    assert more[:10] == first and len(more) == 25
+
+
+def test_the_estimate_is_stratified_and_counts_equivalents_out(mutation, tmp_path):
+    (tmp_path / "mutants").mkdir()
+    mutation.SAMPLE = tmp_path / "mutants" / "flexmech-sample.json"
+    names = [f"flexmech_problems.problems.m.x_f__mutmut_{i}" for i in range(100)]
+    st = {n: "not checked" for n in names}
+    st.update({f"flexmech_problems.problems.m.x_g__mutmut_{i}": "killed" for i in range(30)})  # outside the frame
+    sample = mutation.draw_sample("problems", st, 20, seed=0)
+    for i, n in enumerate(sample):
+        st[n] = "killed" if i < 16 else "survived"
+    eq = {sample[19]}  # one survivor listed as equivalent
+    line = mutation.estimate("problems", st, eq)
+    # frame of 100, 19 non-equivalent sampled, 16 detected: 30 + 100 * 19/20 * 16/19 = 110 of 30 + 95
+    assert f"{100 * 110 / 125:.1f} %" in line
+    assert "a sample of 20 of the 100 in the frame (16 detected, 1 equivalent" in line
