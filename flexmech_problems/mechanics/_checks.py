@@ -25,6 +25,7 @@ __all__ = [
     "NUMERIC_RANGE",
     "PLAUSIBLE_RANGE",
     "as_design_array",
+    "design_rows",
     "check_bool",
     "check_choice",
     "check_int",
@@ -97,8 +98,10 @@ def _real_array(x, what):
     return np.asarray(raw, dtype=float)
 
 
-def as_design_array(x, names, units, what="design"):
-    """Return ``(X, single)`` with ``X`` of shape (N, n_var) float, checked finite and positive."""
+def design_rows(x, names, what="design", label=""):
+    """Return ``(X, single)``: ``x`` as real (N, n_var) floats, one design per row (``single``
+    when ``x`` was one row); refuses complex, non-numeric, mis-shaped and empty input, naming the
+    columns (``label`` follows them in the shape error, e.g. a linkage's name)."""
     n_var = len(names)
     try:
         arr = _real_array(x, what)
@@ -112,10 +115,16 @@ def as_design_array(x, names, units, what="design"):
     if arr.ndim != 2 or arr.shape[1] != n_var:
         raise ValueError(
             f"{what} must have shape (N, {n_var}) or ({n_var},) with columns "
-            f"{', '.join(names)}; got shape {np.shape(x)}"
+            f"{', '.join(names)}{label}; got shape {np.shape(x)}"
         )
     if arr.shape[0] == 0:
         raise ValueError(f"{what} array is empty (shape {arr.shape})")
+    return arr, single
+
+
+def as_design_array(x, names, units, what="design"):
+    """Return ``(X, single)`` with ``X`` of shape (N, n_var) float, checked finite and positive."""
+    arr, single = design_rows(x, names, what)
     # one test of the whole array (the per-column loop below only names the first offender)
     if not (np.isfinite(arr).all() and (arr > 0).all()):
         _first_bad_design(arr, names, units, what)

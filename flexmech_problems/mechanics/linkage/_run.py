@@ -8,7 +8,7 @@ from .._checks import (
     ELEMENTS_WHY,
     MAX_ELEMENTS,
     NUMERIC_RANGE,
-    _real_array,
+    design_rows,
     check_bool,
     check_choice,
     check_in_range,
@@ -43,22 +43,7 @@ _COORDINATE_LIMIT = NUMERIC_RANGE["length"][1]  # mm
 
 def check_designs(linkage: Linkage, X, what="design"):
     """``(x, single)``: the designs as (N, n_var) floats, finite, > 0 except coordinates."""
-    names = linkage.variable_names
-    n_var = len(names)
-    try:
-        arr = _real_array(X, what)
-    except (TypeError, ValueError) as exc:
-        if "complex" in str(exc):
-            raise
-        raise ValueError(f"{what} must be a numeric array of shape (N, {n_var}) or ({n_var},); {exc}") from None
-    single = arr.ndim == 1
-    if single:
-        arr = arr[None, :]
-    if arr.ndim != 2 or arr.shape[1] != n_var:
-        raise ValueError(f"{what} must have shape (N, {n_var}) or ({n_var},) with columns {', '.join(names)} "
-                         f"({linkage.name}); got shape {np.shape(X)}")
-    if arr.shape[0] == 0:
-        raise ValueError(f"{what} array is empty (shape {arr.shape})")
+    arr, single = design_rows(X, linkage.variable_names, what, label=f" ({linkage.name})")
     for j, v in enumerate(linkage.variables):
         col = arr[:, j]
         bad = ~np.isfinite(col) if v.kind == "coordinate" else (~np.isfinite(col) | (col <= 0))
