@@ -34,9 +34,9 @@ import numpy as np
 
 from . import beam
 from ._fused_four_bar_kernel import available, kernel as _kernel
+from ._fused_slider_crank import coupling_stack, propagation_arrays
 from ._link import _D0, too_deformed
 from .four_bar import prepare_inputs, simulate_four_bar
-from .modal import interval_weights
 from .sections import rod_section
 
 __all__ = ["four_bar_errors", "FUSED_KEYS", "available", "kernel_options"]
@@ -206,17 +206,8 @@ def _chunk(x, props, grid, c2, s2, cth, sth, omega, zeta, n_el, init, geometric,
     w_a = [np.sqrt(ab.eigenvalues[:, None] * (e_mod[j] * area[j] / (rho_a[j] * lengths[j] ** 2)))
            for j in range(2)]
     w_all = np.concatenate(w_b + w_a, axis=0)  # (m, N)
-    mb = bb.eigenvalues.size
-    mats = []
-    if geometric:
-        mats.append(bb.geometric)
-    if rotating:
-        mats.append(np.eye(mb)[None])
-    gm = np.ascontiguousarray(np.concatenate(mats)) if mats else np.zeros((0, mb, mb))
-
-    s, e, wl, wc = interval_weights(w_all, zeta, grid.h)
+    gm = coupling_stack(bb, geometric, rotating)
     c = np.ascontiguousarray
-    T = np.transpose
     col2 = lambda v: c(np.column_stack(v))  # noqa: E731  two links -> (N, 2)
     # the coupler angle th3 = atan2 + arccos as four_bar_kinematics computes it (numpy's
     # arctan2 and arccos round differently from the compiled ones; cos and sin agree)
@@ -229,10 +220,8 @@ def _chunk(x, props, grid, c2, s2, cth, sth, omega, zeta, n_el, init, geometric,
     th3 = np.arctan2(dy, dx) + np.arccos(np.clip(cosb, -1.0, 1.0))
     _kernel(th3, c2, s2, c(cth), c(sth), omega, grid.h, l1, l2, l3, l4, col2(rho_a),
             col2([e_mod[j] * area[j] for j in range(2)]), col2(e_mod), col2(area), col2(h_m),
-            geometric, 3 if geometric else 0, rotating, init == "quasi-static", c(_D0), c(w_all.T),
-            c(T(e.real)), c(T(e.imag)), c(wl.real.transpose(1, 0, 2)), c(wl.imag.transpose(1, 0, 2)),
-            c(wc.real.transpose(1, 0, 2)), c(wc.imag.transpose(1, 0, 2)), c(T(-zeta * w_all)), c(T(s.imag)),
-            c(T(2 * zeta * w_all)), c(T(w_all**2)), c(bb.load), c(ab.load), c(bb.midpoint), c(ab.midpoint),
+            geometric, 3 if geometric else 0, rotating, init == "quasi-static", c(_D0),
+            *propagation_arrays(w_all, zeta, grid.h), c(bb.load), c(ab.load), c(bb.midpoint), c(ab.midpoint),
             c(bb.shortening), c(bb.slope_half), c(bb.geometric), gm, r, start, n_t, tgt, want, cand, trange,
             floor, err, dratio, bratio, finite, buckles)
 

@@ -572,6 +572,33 @@ else:  # pragma: no cover
 
 # ---------------------------------------------------------------------------------------------
 
+def coupling_stack(bb, geometric, rotating):
+    """The modal matrices whose per-node sum is the fused kernels' coupling, (k, mb, mb): the
+    bending basis's geometric matrices (one per axial-force coefficient) when ``geometric``, then
+    the identity of the rotating-frame term when ``rotating``; (0, mb, mb) for neither."""
+    mb = bb.eigenvalues.size
+    mats = []
+    if geometric:
+        mats.append(bb.geometric)
+    if rotating:
+        mats.append(np.eye(mb)[None])
+    return np.ascontiguousarray(np.concatenate(mats)) if mats else np.zeros((0, mb, mb))
+
+
+def propagation_arrays(w_all, zeta, h):
+    """The exact modal propagation of :func:`~.modal.interval_weights` over a step ``h`` (s) for
+    circular frequencies ``w_all`` (m, N) in rad/s, in the fused kernels' layout: eleven
+    contiguous arrays, designs first, real and imaginary parts apart (frequencies, the step's
+    exponentials, the load weights at the step's ends and centre, ``-zeta w``, the damped
+    frequencies, ``2 zeta w``, ``w^2``)."""
+    s, e, wl, wc = interval_weights(w_all, zeta, h)
+    c = np.ascontiguousarray
+    T = np.transpose
+    return (c(w_all.T), c(T(e.real)), c(T(e.imag)), c(wl.real.transpose(1, 0, 2)), c(wl.imag.transpose(1, 0, 2)),
+            c(wc.real.transpose(1, 0, 2)), c(wc.imag.transpose(1, 0, 2)), c(T(-zeta * w_all)), c(T(s.imag)),
+            c(T(2 * zeta * w_all)), c(T(w_all**2)))
+
+
 def slider_crank_errors(X, t, targets, normalization="candidate", **options):
     """Validity, buckling and deflection ratios and Eq. 24 errors of slider-crank designs.
 
@@ -716,21 +743,10 @@ def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rot
         ok = np.isfinite(k).all(axis=(1, 2))
         lowest[ok] = np.linalg.eigvalsh(k[ok])[:, 0]
         buckles[:] = (lowest <= 0.0) | (bratio >= 1.0)
-    mb = bb.eigenvalues.size
-    mats = []
-    if geometric:
-        mats.append(bb.geometric)
-    if rotating:
-        mats.append(np.eye(mb)[None])
-    gm = np.ascontiguousarray(np.concatenate(mats)) if mats else np.zeros((0, mb, mb))
-
-    s, e, wl, wc = interval_weights(w_all, zeta, grid.h)
+    gm = coupling_stack(bb, geometric, rotating)
     c = np.ascontiguousarray
-    T = np.transpose
     _kernel(c2, s2, omega, m_s, grid.h, l2, l3, rho_a, rho_a_l, c(mu_s), c(bb.load), aload, end_a, mid_a,
             c(bb.midpoint), c(bb.shortening), c(bb.slope_half), gm, 3 if geometric else 0, rotating,
-            slider == "elastic", init == "quasi-static", c(_D0), buckles, c(w_all.T),
-            c(T(e.real)), c(T(e.imag)), c(wl.real.transpose(1, 0, 2)), c(wl.imag.transpose(1, 0, 2)),
-            c(wc.real.transpose(1, 0, 2)), c(wc.imag.transpose(1, 0, 2)), c(T(-zeta * w_all)), c(T(s.imag)),
-            c(T(2 * zeta * w_all)), c(T(w_all**2)), r, start, n_t, tgt, want, cand, trange, floor,
+            slider == "elastic", init == "quasi-static", c(_D0), buckles,
+            *propagation_arrays(w_all, zeta, grid.h), r, start, n_t, tgt, want, cand, trange, floor,
             g00, wb0sq, err, dratio, bratio, finite, gone)
