@@ -37,7 +37,7 @@ from ._fused_four_bar_kernel import available, kernel as _kernel
 from ._fused_slider_crank import coupling_stack, propagation_arrays
 from ._link import _D0, too_deformed
 from .four_bar import prepare_inputs, simulate_four_bar
-from .sections import rod_section
+from .sections import link_sections
 
 __all__ = ["four_bar_errors", "FUSED_KEYS", "available", "kernel_options"]
 
@@ -191,13 +191,7 @@ def _chunk(x, props, grid, c2, s2, cth, sth, omega, zeta, n_el, init, geometric,
            tgt, want, cand, trange, floor, err, dratio, bratio, finite, buckles):
     # per-design quantities without a time axis, as in four_bar._simulate_chunk (same expressions)
     l1, l2, l3, l4 = (np.ascontiguousarray(x[:, j] * 1e-3) for j in range(4))
-    rho = [props[:, j, 0] for j in range(2)]
-    e_mod = [props[:, j, 1] for j in range(2)]
-    h_m = [props[:, j, 2] * 1e-3 for j in range(2)]
-    sections = [rod_section(props[:, j, 2], props[:, j, 3]) for j in range(2)]
-    area = [sc[0] for sc in sections]
-    inertia = [sc[1] for sc in sections]
-    rho_a = [rho[j] * area[j] for j in range(2)]
+    rho, e_mod, h_m, area, inertia, rho_a = link_sections(props)
     bb = beam.bending_basis(n_el)
     ab = beam.axial_basis_fixed(n_el)
     lengths = (l3, l4)

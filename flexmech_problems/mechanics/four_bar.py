@@ -57,7 +57,7 @@ from ._options import ModelOptions, apply_options
 from ._reference import table_i_design
 from .modal import propagate_fast
 from .responses import default_time_grid
-from .sections import rod_section
+from .sections import link_sections
 from .stress import link_mass, link_stress
 
 from typing import TYPE_CHECKING
@@ -287,13 +287,7 @@ def _simulate_chunk(x, props, grid, omega, zeta, n_el, initial_state_kind, geome
     # layout: time first, design last (see slider_crank._simulate_chunk)
     l1, l2, l3, l4 = (x[:, j] * 1e-3 for j in range(4))
     # per link (coupler, follower) and design: density, modulus, section
-    rho = [props[:, j, 0] for j in range(2)]
-    e_mod = [props[:, j, 1] for j in range(2)]
-    h_m = [props[:, j, 2] * 1e-3 for j in range(2)]
-    sections = [rod_section(props[:, j, 2], props[:, j, 3]) for j in range(2)]
-    area = [sc[0] for sc in sections]
-    inertia = [sc[1] for sc in sections]
-    rho_a = [rho[j] * area[j] for j in range(2)]
+    rho, e_mod, h_m, area, inertia, rho_a = link_sections(props)
     h = grid.h
     k = four_bar_kinematics(l1, l2, l3, l4, omega, grid.times[:, None])  # (n_nodes, N)
     c3, s3, c4, s4 = k["c3"], k["s3"], k["c4"], k["s4"]

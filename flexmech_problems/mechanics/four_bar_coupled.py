@@ -38,7 +38,7 @@ from ._link import (
 )
 from .kinematics import four_bar_kinematics
 from .modal import propagate_fast
-from .sections import rod_section
+from .sections import link_sections
 from .stress import link_mass, link_stress
 
 __all__ = ["simulate_chunk_coupled", "PASS_TOLERANCE", "MAX_PASSES", "RELAX_LIMIT"]
@@ -51,13 +51,7 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
     (loads and axial forces for given joint accelerations), ``solve`` (one exact propagation) and
     ``joint`` (the joint's motion from a modal state)."""
     l1, l2, l3, l4 = (x[:, j] * 1e-3 for j in range(4))
-    rho = [props[:, j, 0] for j in range(2)]
-    e_mod = [props[:, j, 1] for j in range(2)]
-    h_m = [props[:, j, 2] * 1e-3 for j in range(2)]
-    sections = [rod_section(props[:, j, 2], props[:, j, 3]) for j in range(2)]
-    area = [sc[0] for sc in sections]
-    inertia = [sc[1] for sc in sections]
-    rho_a = [rho[j] * area[j] for j in range(2)]
+    rho, e_mod, h_m, area, inertia, rho_a = link_sections(props)
     h = grid.h
     k = four_bar_kinematics(l1, l2, l3, l4, omega, grid.times[:, None])  # (n_nodes, N)
     c3, s3, c4, s4 = k["c3"], k["s3"], k["c4"], k["s4"]
