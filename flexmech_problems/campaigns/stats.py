@@ -150,7 +150,8 @@ def friedman(per_alg) -> dict:
     from scipy import stats as st
 
     algs, seeds, M = _blocks(per_alg)
-    out = {"algorithms": algs, "n_blocks": len(seeds), "statistic": None, "p": None, "mean_ranks": {}}
+    out: dict[str, Any] = {"algorithms": algs, "n_blocks": len(seeds), "statistic": None, "p": None,
+                           "mean_ranks": {}}
     if len(seeds):
         ranks = np.vstack([st.rankdata(row) for row in M])
         out["mean_ranks"] = {a: float(r) for a, r in zip(algs, ranks.mean(axis=0))}

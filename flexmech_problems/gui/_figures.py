@@ -332,7 +332,8 @@ def animation_figure(mechanism: str, design, t, series: dict, factor: float = 50
     frames = [go.Frame(data=_frame_traces(mechanism, p, i, mids), name=str(i)) for i in range(n)]
     shown = list(range(0, n, max(1, n // 60)))
     # open on the slider step where the drawn bow is largest, so the deflection shows at once
-    bow = sum(np.linalg.norm(mids[k] - 0.5 * (p[a] + p[b]), axis=1) for k, (_, (a, b)) in pairs.items())
+    bow = np.sum([np.linalg.norm(mids[k] - 0.5 * (p[a] + p[b]), axis=1) for k, (_, (a, b)) in pairs.items()],
+                 axis=0)
     first = int(np.argmax(bow[shown]))
     fig = go.Figure(data=_frame_traces(mechanism, p, shown[first], mids), frames=frames)
     steps = [dict(method="animate", label=f"{t[i]:.3f}", args=[[str(i)], dict(mode="immediate", frame=dict(

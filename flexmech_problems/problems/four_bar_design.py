@@ -105,7 +105,7 @@ class FourBarDesign(Problem):
         lengths = {k: tuple(float(v) for v in b) for k, b in paper_tables()["table_III_bounds_four_bar"].items()}
         sections = {f"{lk}_{s}": DESIGN_BOUNDS[s] for lk in LINKS for s in ("h", "a")}
         self.box = parse_box(bounds, {**lengths, **sections})
-        options = dict(FOUR_BAR_DESIGN_MODEL, **model_options)
+        options: dict[str, Any] = dict(FOUR_BAR_DESIGN_MODEL, **model_options)
         for k in ("rho", "E", "h", "a", "link_properties"):
             if k in options:
                 raise ValueError(f"{k!r} is a design variable of this problem, not a model option")

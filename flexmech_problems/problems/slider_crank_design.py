@@ -193,7 +193,7 @@ class SliderCrankDesign(Problem):
                                         epsilon=epsilon))
         box = parse_box(bounds, DESIGN_BOUNDS)
         self.box = box
-        options = dict(DESIGN_MODEL, **model_options)
+        options: dict[str, Any] = dict(DESIGN_MODEL, **model_options)
         if kind == "lightest" and weights is None and synthesis == "combined":
             weights = dict(LIGHTEST_WEIGHTS)
         # the synthesis problem holds the target, the error definition and the engine options;
