@@ -44,6 +44,7 @@ from flexmech_problems.mechanics._link import combine, end_normal_force
 from flexmech_problems.mechanics.linkage import FOUR_BAR_LINKAGE, SIX_BAR
 from flexmech_problems.mechanics.linkage import _coupled_model
 from flexmech_problems.mechanics.linkage._coupled_model import simulate_chunk_coupled
+from flexmech_problems.mechanics.linkage._crank_torque import crank_torque
 from flexmech_problems.mechanics.linkage._dynamics import pin_forces
 from flexmech_problems.mechanics.linkage._kinematics import resolve
 from flexmech_problems.mechanics.responses import default_time_grid
@@ -197,11 +198,13 @@ def _pin_forces_of_active(*args):
     return _ACTIVE[-1]._frame_pin(*args) if _ACTIVE else pin_forces(*args)
 
 
-def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=False):
+def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=False, reported=None):
     """(imbalance / range of T, imbalance / range of the elastic energy, range of T (J), range of
     the elastic energy (J)) of one design. ``frame_terms`` adds to the pin forces the inertia of
-    the elastic field's centripetal, Coriolis and tangential accelerations (and the axial modes'
-    own), which the model leaves out of them (and, but for the centripetal term, of its links)."""
+    own), which the model leaves out of them (and, but for the centripetal term, of its links).
+    ``reported`` (True / False) takes the driving power from the model's ``crank_torque``
+    (``linkage._crank_torque``; False: its ``consistent=False`` variant, the fixed point's own
+    joint forces) instead of the pin forces assembled here."""
     t, dt, n_pre = check_time_grid(default_time_grid())
     grid = internal_grid(dt, n_pre, t.size, max_step)
     geo = resolve(linkage, np.asarray(x, float)[None], {"rho": 2660.0, "E": 71e9 * e_factor, "h": 1.5, "a": 24.0})
@@ -301,6 +304,8 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=Fa
     rx, ry = resultants[first.first_link]
     vbx, vby = (v[inner] for v in k["joints"][linkage.crank.joint]["v"])
     power = ((rx - fx) * vbx + (ry - fy) * vby)[:, 0]
+    if reported is not None:
+        power = 26.18 * crank_torque(linkage, m0, q, qd, qdd, axial, consistent=reported)[:, 0]
     h = grid.h
     n = (q.shape[0] - 1) // 2 * 2
     work = h / 3 * (power[0] + 4 * power[1:n:2].sum() + 2 * power[2:n - 1:2].sum() + power[n])
@@ -309,7 +314,30 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=Fa
     return imbalance / np.ptp(kinetic), imbalance / np.ptp(strain), np.ptp(kinetic), np.ptp(strain)
 
 
+def reported_table():
+    """The balance of the model's reported ``crank_torque`` (docs/validation.md, section 6): per
+    design and step, its rigid limit, and FB3 at stiffer moduli (the remainder's order)."""
+    cases = [(did, FOUR_BAR_LINKAGE if did.startswith("FB") else SIX_BAR, np.load(DATA / f"exudyn_{did}.npz")["design"])
+             for did in ("FB1", "FB2", "FB3", "FB4", "SB1", "SB2")]
+    print("| design | E | torque | max_step (ms) | imbalance / range of T | imbalance / range of U |")
+    print("|---|---|---|---|---|---|")
+    for did, linkage, x in cases:
+        rows = [(1.0, "71 GPa", "fixed point's own", False, 2.5e-4)]
+        rows += [(1.0, "71 GPa", "crank_torque", True, ms) for ms in (1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5)]
+        rows += [(1e6, "x 1e6 (rigid)", "crank_torque", True, 2.5e-4)]
+        if did == "FB3":
+            rows += [(f, f"x {f:g}", "crank_torque", True, 2.5e-4) for f in (2.0, 4.0, 16.0)]
+        for factor, label, name, rep, ms in rows:
+            r_t, r_u, _, _ = balance(linkage, x, ms, factor, reported=rep)
+            print(f"| {did} | {label} | {name} | {ms * 1e3:g} | {r_t:.2e} | {r_u:.2e} |", flush=True)
+    print()
+
+
 def main():
+    if "--reported" in sys.argv:
+        reported_table()
+        return
+    reported_table()
     cases = [("FB3 (four-bar)", FOUR_BAR_LINKAGE, np.load(DATA / "exudyn_FB3.npz")["design"]),
              ("SB1 (six-bar)", SIX_BAR, np.load(DATA / "exudyn_SB1.npz")["design"]),
              ("SB2 (six-bar)", SIX_BAR, np.load(DATA / "exudyn_SB2.npz")["design"])]

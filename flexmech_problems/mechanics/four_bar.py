@@ -178,6 +178,8 @@ def simulate_four_bar(
         ``"coupled"``: the closed loop through ``C`` (module ``mechanics.four_bar_coupled``):
         ``C`` moves with both links' elongation and bending shortening, both chords follow it
         and its acceleration loads both links at every instant, solved as a fixed point; adds
+        ``crank_torque`` (N, n_t), the driving torque (N*m) of the model's whole kinematic field
+        (``four_bar_coupled.crank_torque``, docs/validation.md section 6), and
         ``coupling_passes`` (N,), the propagations each design needed. Closer to a geometrically
         exact code and 4-6 times the cost at 8 elements, 6-11 at 2 (``docs/model.md``,
         ``benchmarks/coupled.py``).

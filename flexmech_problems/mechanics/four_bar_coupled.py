@@ -22,7 +22,9 @@ import numpy as np
 
 from ._four_bar_outputs import shared_outputs
 from . import beam
-from ._coupled import LoopLink, chord_shortening, compliance_rates, compliance_time_scale, joint_motion
+from ._coupled import (LoopLink, chord_acceleration, chord_shortening, compliance_rates, compliance_time_scale,
+                       joint_motion)
+from ._field_inertia import link_loads
 from ._loop_iteration import MAX_PASSES, PASS_TOLERANCE, RELAX_LIMIT, iterate_loop  # the constants re-exported
 from ._link import (
     DIVERGENCE_SCALE,
@@ -218,8 +220,37 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         out[f"{name}_max_stress"] = stress["max_stress"]
         out[f"{name}_stress_amplitude"] = stress["stress_amplitude"]
     shared_outputs(out, k["th2"][node], l2, tr, cx + dcx, cy + dcy, bx.shape, w_all, mb, ma, ratios, omega)
+    out["crank_torque"] = tr(crank_torque(m0, fp.q, fp.qd, np.where(unstable, 0.0, fp.qdd), axial)[sel])
     out["coupling_passes"] = fp.passes
     out["_buckles"] = unstable
     out["_diverges"] = unstable & ~fp.statically
     out["_unconverged"] = ~fp.converged & ~unstable
     return out
+
+
+def crank_torque(m0, q, qd, qdd, axial):
+    """Driving torque (N*m, (n_out, N)) of the loop model ``m0`` for its converged modal state at
+    the propagator's outputs: the moment about the crank pivot A (the origin) of the force of the
+    crank pin B on the coupler, from both links' inertia on their moved chords
+    (``_field_inertia.link_loads``; the linkage engine's ``linkage._crank_torque`` in closed form)."""
+    inner = slice(1, -1)
+    d, _, ddd = m0.joint(q, qd, qdd, axial)
+    k, mb, ma = m0.k, m0.mb, m0.ma
+    dcx, dcy = d[inner, :, 0, 0], d[inner, :, 0, 1]  # both links end at C, start at an unmoved pin
+    loads = []
+    for j, (w, al) in enumerate(((k["w3"], k["al3"]), (k["w4"], k["al4"]))):
+        lp, rigid = m0.loop[j], m0.rigid[j]
+        extra = chord_acceleration(lp, ddd)
+        acc = {key: rigid[key][inner] + extra[key][inner] for key in rigid}
+        c, s = lp.c[inner], lp.s[inner]
+        sb, sa = slice(j * mb, (j + 1) * mb), slice(2 * mb + j * ma, 2 * mb + (j + 1) * ma)
+        loads.append(link_loads(m0.rho_a[j] * m0.lengths[j], m0.lengths[j], c, s, w[inner], al[inner], acc,
+                                {key: rigid[key][inner] for key in ("a0", "a1")}, (q[:, sb], qd[:, sb], qdd[:, sb]),
+                                (q[:, sa], qd[:, sa], qdd[:, sa]), (dcx * c + dcy * s, -dcx * s + dcy * c), m0.bb,
+                                m0.ab))
+    (c3, s3, m3, (r3x, r3y)), (c4, s4, m4, _) = loads
+    sin43 = s4 * c3 - c4 * s3
+    fcx = (m3 * c4 + m4 * c3) / sin43  # the joint force at C on the coupler (end_forces on the moved chords)
+    fcy = (m3 * s4 + m4 * s3) / sin43
+    bx, by = (v[inner] for v in k["B"])
+    return bx * (r3y - fcy) - by * (r3x - fcx)

@@ -41,6 +41,7 @@ from .._loop_iteration import iterate_loop
 from ..modal import propagate_fast
 from ..sections import rod_section
 from ..stress import link_mass
+from ._crank_torque import crank_torque
 from ._dynamics import pin_forces
 from ._kinematics import linkage_kinematics
 from ._model import RRP, Linkage
@@ -260,6 +261,8 @@ def simulate_chunk_coupled(linkage: Linkage, geo: dict, grid, omega, zeta, n_el,
         flexible_link_outputs(out, nm, lk, qb, w_mid, u_rel, fp.axial[i][node], bb, n_el, m0.omegas_b[i],
                               m0.omegas_a[i], fp.ratios[i][0], omega)
     joint_outputs(out, linkage, k, node, disp, forces, n)
+    # the driving torque of the whole kinematic field (docs/validation.md, section 6)
+    out["crank_torque"] = tr(crank_torque(linkage, m0, fp.q, fp.qd, np.where(fp.unstable, 0.0, fp.qdd), fp.axial)[sel])
     out["coupling_passes"] = fp.passes
     out["_buckles"] = fp.unstable
     out["_diverges"] = fp.unstable & ~fp.statically

@@ -17,7 +17,8 @@ from ._model import RRR, Linkage
 __all__ = ["pin_forces", "joint_displacements", "joint_accelerations"]
 
 
-def pin_forces(linkage: Linkage, kin: dict, moments: dict, resultants: dict, slider_forces: dict):
+def pin_forces(linkage: Linkage, kin: dict, moments: dict, resultants: dict, slider_forces: dict,
+               joint_loads: dict | None = None):
     """Force of each dyad's joint on its links, from the links' loads (batched over time and design).
 
     Parameters
@@ -37,6 +38,9 @@ def pin_forces(linkage: Linkage, kin: dict, moments: dict, resultants: dict, sli
         Axial component (along the chord) of the force the end joint applies to the link, N.
     force : dict joint -> (fx, fy)
         The force of the dyad's joint on its first link (N).
+
+    ``joint_loads``, a dict, receives per joint the force (N) that the links starting there
+    apply to it (the crank pin's: minus the force the crank drives them with).
     """
     ext: dict[str, list] = {}
     axial, force = {}, {}
@@ -78,6 +82,8 @@ def pin_forces(linkage: Linkage, kin: dict, moments: dict, resultants: dict, sli
             rx, ry = resultants[d.link]
             push(d.first, fx - rx, fy - ry)
         force[d.joint] = (fx, fy)
+    if joint_loads is not None:
+        joint_loads.update(ext)
     return axial, force
 
 

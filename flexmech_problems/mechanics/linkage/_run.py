@@ -155,6 +155,10 @@ def simulate_linkage(
         shortening of every link that meets there, and its acceleration loads all of them and
         the joint forces at every instant, solved to a fixed point; the joints' motion always
         includes the chord shortening (``joint_shortening`` False is refused). Adds
+        ``crank_torque`` (N, n_t), the torque (N*m) that drives the crank: the moment about its
+        pivot of the crank pin's force on the links, from the inertia of the model's whole
+        kinematic field (``linkage._crank_torque``; undamped, its work equals the change of the
+        field's kinetic plus strain energy, docs/validation.md section 6), and
         ``coupling_passes`` (N,), the propagations each design needed; a design whose fixed
         point does not settle is masked with its reason. Validated against Exudyn in
         docs/validation.md (section 6); a linkage with an RRP dyad raises ValueError.

@@ -93,7 +93,8 @@ def simulate_six_bar(
     coupling : {"substructured", "coupled"}
         ``"coupled"``: the two loops assembled through the shared joints ``C`` (coupler,
         follower, link5) and ``E`` (link5, link6), as :func:`simulate_linkage`; adds
-        ``coupling_passes`` (N,). Against Exudyn: docs/validation.md, section 6.
+        ``crank_torque`` (N, n_t) in N*m and ``coupling_passes`` (N,). Against Exudyn:
+        docs/validation.md, section 6.
 
     Returns
     -------

@@ -254,7 +254,7 @@ def test_a_rigid_link_keeps_its_length_in_the_loop():
     linkage = dataclasses.replace(SIX_BAR, links=(Link(name="link5", flexible=False),))
     x = DESIGNS[0]
     cpl, sub = simulate_linkage(linkage, x, coupling="coupled"), simulate_linkage(linkage, x)
-    assert cpl.valid and set(cpl) - set(sub) == {"coupling_passes"}
+    assert cpl.valid and set(cpl) - set(sub) == {"coupling_passes", "crank_torque"}
     assert "link5_midpoint_deflection" not in cpl
     for k in ("coupler", "follower", "link6"):
         assert nrmse(cpl[f"{k}_midpoint_deflection"], sub[f"{k}_midpoint_deflection"]) < 1e-3, k

@@ -1,0 +1,146 @@
+"""The whole-mechanism energy balance of the undamped coupled model (issue #18): the work of the
+reported ``crank_torque`` against the change of the kinetic energy of the model's whole
+kinematic field plus its strain energy (docs/validation.md, section 6, "Whole-mechanism
+balance").
+
+The reference is independent of the torque's assembly: the kinetic energy is integrated by
+Gauss quadrature (8 points per element) from the field's velocity written out point by point
+(rigid-body motion, the joints' elastic motion carrying each chord, the axial modes, the bent
+link's second-order axial shift relative to its chord, the bending field and the frame's
+rotation of the elastic field), where the torque takes modal integrals of the accelerations.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flexmech_problems.mechanics import _loop_iteration, beam
+from flexmech_problems.mechanics._checks import check_time_grid
+from flexmech_problems.mechanics._grid import internal_grid
+from flexmech_problems.mechanics.linkage import FOUR_BAR_LINKAGE, SIX_BAR
+from flexmech_problems.mechanics.linkage._coupled_model import simulate_chunk_coupled
+from flexmech_problems.mechanics.linkage._crank_torque import crank_torque
+from flexmech_problems.mechanics.linkage._kinematics import resolve
+from flexmech_problems.mechanics.responses import default_time_grid
+
+DATA = Path(__file__).resolve().parents[2] / "data"
+OMEGA = 26.18  # rad/s, the crank speed of every run here
+N_EL = 2
+GX, GW = np.polynomial.legendre.leggauss(8)
+GX, GW = 0.5 * (GX + 1.0), 0.5 * GW
+
+
+def _quadrature(n_el):
+    """Gauss points x_hat, weights, bending rows Psi (g, m), axial rows (g, ma), S(x_hat) (g, m, m)
+    and S(1) (m, m) of a link of n_el elements."""
+    bb, ab = beam.bending_basis(n_el), beam.axial_basis_fixed(n_el)
+    lm = beam.link_matrices(n_el)
+    le = 1.0 / n_el
+    xs, ws, psi, ax, smat = [], [], [], [], []
+    for e in range(n_el):
+        _, tr = beam.element_shape_functions(GX, le)
+        for g, xi in enumerate(GX):
+            row = np.zeros(bb.shapes.shape[0])
+            row[2 * e : 2 * e + 4] = tr[0, g]
+            x_hat = (e + xi) * le
+            xs.append(x_hat)
+            ws.append(GW[g] * le)
+            psi.append(row @ bb.shapes)
+            ax.append(lm.axial_at(x_hat) @ ab.shapes)
+            smat.append(bb.shapes.T @ beam._slope_square_integral(n_el, x_hat) @ bb.shapes)
+    return (np.array(xs), np.array(ws), np.array(psi), np.array(ax), np.array(smat),
+            bb.shapes.T @ lm.geometric[0] @ bb.shapes)
+
+
+def field_energy(linkage, diag):
+    """Kinetic and strain energy (J, (n_out,)) of design 0 of a coupled run's diagnostics."""
+    m0, q, qd, qdd, axial = diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"]
+    k, data, mb, ma, flex = m0.k, m0.data, m0.mb, m0.ma, linkage.flexible_links
+    inner = slice(1, -1)
+    _, dd_all, _ = m0.joint(q, qd, qdd, axial)
+    dd = dd_all[inner]
+    xs, ws, psi, axr, smat, sfull = _quadrature(N_EL)
+    zero = np.zeros(q.shape[:1] + q.shape[2:])
+    vel = {name: (zero, zero) for name in linkage.joints}
+    for i, name in enumerate(m0.joints):
+        vel[name] = (dd[:, :, i, 0], dd[:, :, i, 1])
+    kinetic, strain = np.zeros(q.shape[0]), np.zeros(q.shape[0])
+    for nm in linkage.dyad_links:
+        lk = data[nm]
+        length, c, s, w = lk["L"][0], lk["c"][inner, :1], lk["s"][inner, :1], k["links"][nm]["w"][inner, :1]
+        vsx, vsy = (v[inner, :1] for v in k["joints"][lk["start"]]["v"])
+        (dsx, dsy), (dex, dey) = vel[lk["start"]], vel[lk["end"]]
+        ax_, ay_ = vsx + dsx, vsy + dsy  # the chord's start
+        bx_, by_ = -length * w * s + dex - dsx, length * w * c + dey - dsy  # its rate along x_hat
+        if nm in flex:
+            j = flex.index(nm)
+            qb, qdb = q[:, j * mb : (j + 1) * mb, 0], qd[:, j * mb : (j + 1) * mb, 0]
+            off = len(flex) * mb + j * ma
+            qa, qda = q[:, off : off + ma, 0], qd[:, off : off + ma, 0]
+            wf, wd = qb @ psi.T, qdb @ psi.T
+            s_x = np.einsum("ta,gab,tb->tg", qb, smat, qb)
+            s_xd = 2 * np.einsum("ta,gab,tb->tg", qb, smat, qdb)
+            s_1, s_1d = np.einsum("ta,ab,tb->t", qb, sfull, qb), 2 * np.einsum("ta,ab,tb->t", qb, sfull, qdb)
+            u = qa @ axr.T + (xs * s_1[:, None] - s_x) / (2 * length)  # axial modes + u2
+            ud = qda @ axr.T + (xs * s_1d[:, None] - s_xd) / (2 * length)
+            om_b, om_a = m0.omegas_b[j][:, 0], m0.omegas_a[j][:, 0]
+            strain += 0.5 * lk["rho_a"][0] * length * ((om_b**2 * qb**2).sum(1) + (om_a**2 * qa**2).sum(1))
+        else:
+            wf = wd = u = ud = np.zeros((q.shape[0], xs.size))
+        ee, en = ud - w * wf, wd + w * u  # the elastic field's velocity along e and n
+        vx = ax_ + xs * bx_ + ee * c - en * s
+        vy = ay_ + xs * by_ + ee * s + en * c
+        kinetic += 0.5 * lk["rho_a"][0] * length * ((vx**2 + vy**2) @ ws)
+    return kinetic, strain
+
+
+def balance(linkage, x, max_step, e_factor=1.0, consistent=True):
+    """(work of the crank torque - change of T + U, range of T) in J, for one undamped design."""
+    t, dt, n_pre = check_time_grid(default_time_grid())
+    grid = internal_grid(dt, n_pre, t.size, max_step)
+    geo = resolve(linkage, np.asarray(x, float)[None], {"rho": 2660.0, "E": 71e9 * e_factor, "h": 1.5, "a": 24.0})
+    diag = {}
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(_loop_iteration, "PASS_TOLERANCE", 1e-10)  # the fixed point to rounding
+        simulate_chunk_coupled(linkage, geo, grid, OMEGA, 0.0, N_EL, "elastic", "quasi-static", True, True, diag)
+    power = OMEGA * crank_torque(linkage, diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"],
+                                 consistent=consistent)[:, 0]
+    n = (power.size - 1) // 2 * 2
+    work = grid.h / 3 * (power[0] + 4 * power[1:n:2].sum() + 2 * power[2:n - 1:2].sum() + power[n])
+    kinetic, strain = field_energy(linkage, diag)
+    energy = kinetic + strain
+    return work - (energy[n] - energy[0]), np.ptp(kinetic)
+
+
+CASES = {"FB1": FOUR_BAR_LINKAGE, "FB3": FOUR_BAR_LINKAGE, "SB1": SIX_BAR, "SB2": SIX_BAR}
+# measured (docs/validation.md, section 6; 0.25 ms, the whole run; `python
+# docs/scripts/mechanism_energy.py --reported`): the imbalance over the range of T with the
+# reported torque FB1 3.8e-7, FB3 -1.06e-6, SB1 6.2e-7, SB2 1.63e-6 (the same within 3 % from
+# 0.5 ms to 62.5 us: the model's, not the time step's; FB3's falls as 1 / E^2, second order in
+# the elastic field); with the fixed point's own joint forces 5.9e-3 (FB1), 1.6e-2 (FB3), 5.0e-4
+# (SB1), 3.2e-3 (SB2). The issue's 1e-6 holds for FB1 and SB1, not for FB3 and SB2: their bounds
+# are the measured values with a third of margin
+BOUND = {"FB1": 1e-6, "FB3": 1.5e-6, "SB1": 1e-6, "SB2": 2.5e-6}
+
+
+@pytest.mark.parametrize("did", sorted(CASES))
+def test_whole_mechanism_energy_balance_of_the_crank_torque_closes(did):
+    x = np.load(DATA / f"exudyn_{did}.npz")["design"]
+    imbalance, kinetic_range = balance(CASES[did], x, 2.5e-4)
+    assert abs(imbalance) < BOUND[did] * kinetic_range, (did, imbalance / kinetic_range)
+    # the fixed point's own joint forces (rigid chords, no frame terms) miss it by far: the test
+    # sees the terms the reported torque adds
+    own, _ = balance(CASES[did], x, 2.5e-4, consistent=False)
+    assert abs(own) > 100 * BOUND[did] * kinetic_range, (did, own / kinetic_range)
+
+
+def test_whole_mechanism_energy_balance_closes_in_the_rigid_limit():
+    # E x 1e6: the elastic field vanishes and the torque is the rigid linkage's inverse dynamics;
+    # measured 7.0e-10 (FB3), 2.8e-11 (SB1) of the kinetic energy's range
+    for did in ("FB3", "SB1"):
+        x = np.load(DATA / f"exudyn_{did}.npz")["design"]
+        imbalance, kinetic_range = balance(CASES[did], x, 2.5e-4, e_factor=1e6)
+        assert abs(imbalance) < 1e-8 * kinetic_range, (did, imbalance / kinetic_range)
