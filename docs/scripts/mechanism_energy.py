@@ -204,7 +204,8 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=Fa
     own), which the model leaves out of them (and, but for the centripetal term, of its links).
     ``reported`` (True / False) takes the driving power from the model's ``crank_torque``
     (``linkage._crank_torque``; False: its ``consistent=False`` variant, the fixed point's own
-    joint forces) instead of the pin forces assembled here."""
+    joint forces) instead of the pin forces assembled here, and adds to U the strain energy of
+    the chords' mean axial strain, ``E A delta^2 / (2 L)`` (the rows before it left it out)."""
     t, dt, n_pre = check_time_grid(default_time_grid())
     grid = internal_grid(dt, n_pre, t.size, max_step)
     geo = resolve(linkage, np.asarray(x, float)[None], {"rho": 2660.0, "E": 71e9 * e_factor, "h": 1.5, "a": 24.0})
@@ -257,6 +258,9 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=Fa
             ud = qda @ axr.T + (xs * s_1d[:, None] - s_xd) / (2 * L[0])
             om_b, om_a = m0.omegas_b[j][:, 0], m0.omegas_a[j][:, 0]
             strain += 0.5 * lk["rho_a"][0] * L[0] * ((om_b**2 * qb**2).sum(1) + (om_a**2 * qa**2).sum(1))
+            if reported is not None:  # the mean axial strain's energy, EA delta^2 / (2 L)
+                delta = m0.elongation(axial[j], nm)[inner][:, 0]
+                strain += 0.5 * lk["E"][0] * lk["area"][0] / L[0] * delta**2
         else:
             wf = wd = u = ud = np.zeros((q.shape[0], xs.size))
         ce, se, we = c[:, :1], s[:, :1], w[:, :1]

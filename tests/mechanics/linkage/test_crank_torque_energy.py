@@ -88,6 +88,10 @@ def field_energy(linkage, diag):
             ud = qda @ axr.T + (xs * s_1d[:, None] - s_xd) / (2 * length)
             om_b, om_a = m0.omegas_b[j][:, 0], m0.omegas_a[j][:, 0]
             strain += 0.5 * lk["rho_a"][0] * length * ((om_b**2 * qb**2).sum(1) + (om_a**2 * qa**2).sum(1))
+            # the mean axial strain delta / L of the chord's elongation under the axial force
+            # (the axial strain is delta / L + u', and int u' = 0 for fixed-fixed axial modes)
+            delta = m0.elongation(axial[j], nm)[inner, 0]
+            strain += 0.5 * lk["E"][0] * lk["area"][0] / length * delta**2
         else:
             wf = wd = u = ud = np.zeros((q.shape[0], xs.size))
         ee, en = ud - w * wf, wd + w * u  # the elastic field's velocity along e and n
@@ -116,30 +120,30 @@ def balance(linkage, x, max_step, e_factor=1.0, consistent=True):
 
 
 CASES = {"FB1": FOUR_BAR_LINKAGE, "FB3": FOUR_BAR_LINKAGE, "SB1": SIX_BAR, "SB2": SIX_BAR}
-# measured (docs/validation.md, section 6; 0.25 ms, the whole run; `python
-# docs/scripts/mechanism_energy.py --reported`): the imbalance over the range of T with the
-# reported torque FB1 3.8e-7, FB3 -1.06e-6, SB1 6.2e-7, SB2 1.63e-6 (the same within 3 % from
-# 0.5 ms to 62.5 us: the model's, not the time step's; FB3's falls as 1 / E^2, second order in
-# the elastic field); with the fixed point's own joint forces 5.9e-3 (FB1), 1.6e-2 (FB3), 5.0e-4
-# (SB1), 3.2e-3 (SB2). The issue's 1e-6 holds for FB1 and SB1, not for FB3 and SB2: their bounds
-# are the measured values with a third of margin
-BOUND = {"FB1": 1e-6, "FB3": 1.5e-6, "SB1": 1e-6, "SB2": 2.5e-6}
+# measured (docs/validation.md, section 6, the whole run; `python docs/scripts/mechanism_energy.py
+# --reported`): the imbalance over the range of T with the reported torque, at 0.125 ms (0.25 ms)
+# FB1 3.9e-7 (3.9e-7), FB3 -9.3e-7 (-9.0e-7), SB1 3.4e-7 (3.5e-7), SB2 9.8e-7 (1.01e-6): the
+# model's, not the time step's (62.5 us: 3.9e-7, -9.4e-7, 3.3e-7, 9.7e-7); with the fixed
+# point's own joint forces 5.9e-3, 1.6e-2, 5.0e-4, 3.2e-3. FB4, not tested here, misses the
+# issue's 1e-6: -4.6e-6 (docs/validation.md says what is left)
+STEP = 1.25e-4
+BOUND = 1e-6
 
 
 @pytest.mark.parametrize("did", sorted(CASES))
 def test_whole_mechanism_energy_balance_of_the_crank_torque_closes(did):
     x = np.load(DATA / f"exudyn_{did}.npz")["design"]
-    imbalance, kinetic_range = balance(CASES[did], x, 2.5e-4)
-    assert abs(imbalance) < BOUND[did] * kinetic_range, (did, imbalance / kinetic_range)
+    imbalance, kinetic_range = balance(CASES[did], x, STEP)
+    assert abs(imbalance) < BOUND * kinetic_range, (did, imbalance / kinetic_range)
     # the fixed point's own joint forces (rigid chords, no frame terms) miss it by far: the test
     # sees the terms the reported torque adds
-    own, _ = balance(CASES[did], x, 2.5e-4, consistent=False)
-    assert abs(own) > 100 * BOUND[did] * kinetic_range, (did, own / kinetic_range)
+    own, _ = balance(CASES[did], x, STEP, consistent=False)
+    assert abs(own) > 100 * BOUND * kinetic_range, (did, own / kinetic_range)
 
 
 def test_whole_mechanism_energy_balance_closes_in_the_rigid_limit():
     # E x 1e6: the elastic field vanishes and the torque is the rigid linkage's inverse dynamics;
-    # measured 7.0e-10 (FB3), 2.8e-11 (SB1) of the kinetic energy's range
+    # measured 7.0e-10 (FB3), 2.8e-11 (SB1) of the kinetic energy's range at 0.25 ms
     for did in ("FB3", "SB1"):
         x = np.load(DATA / f"exudyn_{did}.npz")["design"]
         imbalance, kinetic_range = balance(CASES[did], x, 2.5e-4, e_factor=1e6)
