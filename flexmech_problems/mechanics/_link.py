@@ -30,6 +30,7 @@ __all__ = [
     "buckling",
     "link_coupling",
     "at_all_nodes",
+    "extrapolated_to_all_nodes",
     "diverged",
     "without",
     "DIVERGENCE_SCALE",
@@ -173,6 +174,21 @@ def at_all_nodes(values):
     node before and one after, which take their neighbours' values.
     """
     return np.concatenate([values[:1], values, values[-1:]], axis=0)
+
+
+def extrapolated_to_all_nodes(values):
+    """Extend per-output-node values (n_out, ...) to the grid's nodes (n_out + 2, ...) by the
+    quadratic through the three nearest outputs (n_out >= 3).
+
+    The coupled models' differenced signals (the elastic part of the axial forces, hence of the
+    coupling's rate, and the chord shortening in the joints' rates) need it: with
+    :func:`at_all_nodes`'s repeated value the central difference at the first and last output
+    is one-sided, an end error of one step that made the undamped elastic energy balance over
+    the whole run fall only as h (docs/validation.md, section 6).
+    """
+    first = 3.0 * values[0] - 3.0 * values[1] + values[2]
+    last = 3.0 * values[-1] - 3.0 * values[-2] + values[-3]
+    return np.concatenate([first[None], values, last[None]], axis=0)
 
 
 def diverged(q, scale):

@@ -42,6 +42,15 @@ RELAX_LIMIT = 4.0
 MAX_PASSES = 20
 
 
+def _per_design_sum(values):
+    """Sum of ``values`` (n_nodes, N, ...) over every axis but the design's, (N,), in an order that
+    does not depend on N: each design's values are summed as one contiguous row (numpy's sum over
+    several axes of the strided array groups its terms by the batch's layout, which changed a
+    design's Aitken factor, and so its state, in the last bit between a batch and a row alone)."""
+    rows = np.ascontiguousarray(np.moveaxis(values, 1, 0)).reshape(values.shape[1], -1)
+    return rows.sum(axis=1)
+
+
 def iterate_loop(build, n, n_nodes, geometric_stiffness):
     """Solve a coupled loop to its fixed point for ``n`` designs.
 
@@ -109,7 +118,7 @@ def iterate_loop(build, n, n_nodes, geometric_stiffness):
         if it > 0:
             dr = residual - r_prev[:, act]
             with np.errstate(invalid="ignore", divide="ignore"):
-                step = -relax[act] * (r_prev[:, act] * dr).sum(axis=axes) / (dr * dr).sum(axis=axes)
+                step = -relax[act] * _per_design_sum(r_prev[:, act] * dr) / _per_design_sum(dr * dr)
             relax[act] = np.clip(np.where(np.isfinite(step), step, 1.0), -RELAX_LIMIT, RELAX_LIMIT)
         r_prev[:, act] = residual
         go = np.flatnonzero(~converged)  # the designs that take another pass

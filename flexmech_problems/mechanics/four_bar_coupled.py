@@ -30,6 +30,7 @@ from ._link import (
     DIVERGENCE_SCALE,
     at_all_nodes,
     axial_force_coefficients,
+    extrapolated_to_all_nodes,
     combine,
     end_normal_force,
     initial_state,
@@ -87,7 +88,8 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
 
     def elastic_moments(qdd):
         """Normal end forces of the links' elastic transverse inertia (modal accelerations qdd)."""
-        return [at_all_nodes(rho_a[j] * lengths[j] * combine(bb.load[1], qdd[:, j * mb : (j + 1) * mb])) for j in range(2)]
+        return [extrapolated_to_all_nodes(rho_a[j] * lengths[j] * combine(bb.load[1], qdd[:, j * mb : (j + 1) * mb]))
+                for j in range(2)]
 
     def assemble(extra, qdd):
         """Loads, axial forces and coupling for chord accelerations ``extra`` and the previous
@@ -117,7 +119,7 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
         b, bd, bdd = [], [], []
         for j in range(2):
             sl = slice(j * mb, (j + 1) * mb)
-            short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl], lengths[j])]
+            short = [extrapolated_to_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl], lengths[j])]
             b.append(elongation(axial[j], j) - short[0])
             r1, r2 = delta_rates[j]
             if compliant is not None:

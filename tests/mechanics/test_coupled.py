@@ -112,9 +112,11 @@ def test_undamped_elastic_energy_balance_closes():
     #   d/dt [ |q'|^2 / 2 + q^T K(t) q / 2 ] = q' . g + q^T K'(t) q / 2
     # With no damping, the work of both, integrated over the run, must equal the change of the
     # elastic kinetic + strain energy: a check of the propagation of the coupled system. The
-    # imbalance falls as h^2 (the coupling's rates at the grid times are difference quotients),
-    # then as h (the grid's end nodes): 7.5e-3 of the kinetic energy's range at 4 ms, 1.2e-6 at
-    # 31 us, 5.4e-7 at 16 us (FB3, 2 elements; docs/validation.md section 5)
+    # imbalance falls as h^2 (the coupling's rates at the grid times are difference quotients;
+    # the grid's end nodes extrapolated, _link.extrapolated_to_all_nodes): 7.5e-3 of the kinetic
+    # energy's range at 4 ms, 1.0e-4 at 1 ms, 1.3e-7 at 31 us, 3.3e-8 at 16 us (FB3, 2 elements;
+    # docs/validation.md section 5; with the end nodes repeated it fell only as h below ~30 us,
+    # 5.4e-7 at 16 us)
     t, dt, n_pre = check_time_grid(default_time_grid())
     grid = internal_grid(dt, n_pre, t.size, 1.5625e-5)
     x = np.array([[280.0, 140.0, 260.0, 230.0]])

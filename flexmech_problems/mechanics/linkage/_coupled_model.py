@@ -29,6 +29,7 @@ from .._link import (
     DIVERGENCE_SCALE,
     at_all_nodes,
     axial_force_coefficients,
+    extrapolated_to_all_nodes,
     combine,
     end_normal_force,
     initial_state,
@@ -117,8 +118,8 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
             for j, nm in enumerate(flex):
                 lk = data[nm]
                 qb = qdd[:, j * mb : (j + 1) * mb]
-                moments[nm] = moments[nm] + at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[1], qb))
-                fn = at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[0], qb))
+                moments[nm] = moments[nm] + extrapolated_to_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[1], qb))
+                fn = extrapolated_to_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[0], qb))
                 rx, ry = resultants[nm]
                 resultants[nm] = (rx - fn * lk["s"], ry + fn * lk["c"])
         f_end, _ = pin_forces(linkage, k, moments, resultants, {})
@@ -163,7 +164,7 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
                 continue
             j = flex.index(nm)
             sl = slice(j * mb, (j + 1) * mb)
-            short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl],
+            short = [extrapolated_to_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl],
                                                                data[nm]["L"])]
             b.append(elongation(axial_forces[j], nm) - short[0])
             r1, r2 = delta_rates[j]

@@ -192,11 +192,12 @@ def test_undamped_elastic_energy_balance_of_the_coupled_six_bar_closes():
     # through the modal loads g and the time-varying stiffness K(t) = diag(omega^2) + C(t),
     #   d/dt [ |q'|^2 / 2 + q^T K(t) q / 2 ] = q' . g + q^T K'(t) q / 2,
     # integrated over the run equals the change of the elastic kinetic + strain energy of all
-    # four links. Measured over the run less 4 steps at each end (the grid's end nodes repeat
-    # their neighbours' axial forces, so the coupling's rate there is one-sided: over the whole
-    # run that adds an end error that falls only as h, 1.1e-6 (SB1) and 2.9e-5 (SB2) at 16 us);
-    # inside, the imbalance falls as h^2: 3.7e-5 and 8.2e-5 at 0.25 ms, 1.6e-7 and 1.3e-7 at
-    # 16 us, the step of this test (docs/validation.md section 6)
+    # four links. Over the whole run the imbalance falls as h^2: 4.1e-5 (SB1) and 4.4e-5 (SB2)
+    # at 0.25 ms, 2.6e-6 and 2.2e-6 at 62.5 us, 1.6e-7 and 1.3e-7 at 16 us, the step of this test
+    # (docs/validation.md section 6). (When the grid's end nodes repeated their neighbours' axial
+    # forces and chord shortening, the coupling's rate there was one-sided and the whole run's
+    # imbalance fell only as h, 1.1e-6 and 2.9e-5 at 16 us; they are extrapolated now,
+    # _link.extrapolated_to_all_nodes)
     from flexmech_problems.mechanics._checks import check_time_grid
     from flexmech_problems.mechanics._grid import internal_grid
     from flexmech_problems.mechanics.linkage import SIX_BAR
@@ -210,7 +211,7 @@ def test_undamped_elastic_energy_balance_of_the_coupled_six_bar_closes():
         geo = resolve(SIX_BAR, x[None], {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0})
         diag = {}
         simulate_chunk_coupled(SIX_BAR, geo, grid, 26.18, 0.0, 2, "elastic", "quasi-static", True, True, diag)
-        imbalance, kinetic_range = elastic_energy_imbalance(diag, grid.h, skip=4)
+        imbalance, kinetic_range = elastic_energy_imbalance(diag, grid.h)
         assert abs(imbalance) < 1e-6 * kinetic_range, (i, imbalance, kinetic_range)
 
 
