@@ -76,8 +76,8 @@ def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab):
     acc : dict
         ``a0, a1`` (n_t, N): the rigid link's axial acceleration ``a0 + a1 x_hat`` (m/s^2), the
         lever's ``a_e``. (The joints' elastic part of it, the chord's shortening's acceleration
-        on the bent shape, is left out: measured, it moves FB3's whole balance from -1.1e-6 to
-        -6.1e-6 of the kinetic energy's range, docs/validation.md.)
+        on the bent shape, is left out: in an experiment it moved FB3's whole balance from
+        -1.1e-6 to -6.1e-6 of the kinetic energy's range, docs/validation.md section 6.)
     bending, axial : tuple of ndarray (n_t, m, N)
         ``(q, q', q'')`` of the bending and the axial modes (m, m/s, m/s^2).
     bb, ab : the bending and axial bases (``beam.bending_basis``, ``beam.axial_basis_fixed``).
@@ -106,7 +106,7 @@ def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab):
     ae0 = add0 - om2 * a0 - 2.0 * omega * wd0 - alpha * w0
     # the lever: int w a_e dx_hat, a_e = a0 + a1 x_hat - 2 omega w' - alpha w (mass-normalised
     # modes: int w w' = q . q'); the axial modes' and u2's part of a_e on w is left out (FB3's
-    # balance -1.06e-6 without, -0.93e-6 with them: measured with docs/scripts/mechanism_energy.py)
+    # balance -1.06e-6 without, -0.93e-6 with them in an experiment, docs/validation.md section 6)
     ww, wwd = (qb * qb).sum(axis=1), (qb * qdb).sum(axis=1)
     lever = acc["a0"] * w0 + acc["a1"] * w1 - 2.0 * omega * wwd - alpha * ww
     moment = mass * (an1 - lever / length)

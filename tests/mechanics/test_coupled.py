@@ -52,7 +52,7 @@ def test_coupled_four_bar_against_exudyn_within_half_a_percent(exudyn_runs, i, d
     data, coupled, _ = exudyn_runs
     d = data[did]
     assert coupled.valid[i]
-    for k in DEFL:  # measured 0.076-0.26 % (docs/validation.md; the target 0.5 %)
+    for k in DEFL:  # measured 0.075-0.25 % (docs/validation.md; the target 0.5 %)
         assert nrmse(coupled[k][i], d[k]) < 3.5e-3, k
     for k in PATHS:  # measured <= 0.0066 % (the target 0.1 %)
         assert _path_error(coupled[k][i], d[k]) < 1.5e-4, k

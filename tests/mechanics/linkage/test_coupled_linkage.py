@@ -63,8 +63,8 @@ def case(request):
 
 
 # the Eq. (24) error of each link's midpoint deflection, 8 elements, 1 ms (docs/validation.md
-# section 6; the issue's target 0.5 %): measured SB1 0.050-0.11 %, SB2 0.14-0.32 % (SB2's link6,
-# driven near resonance, 0.26 %: 1.60 % before the joints' compliance was in the model)
+# section 6; the issue's target 0.5 %): measured SB1 0.053-0.13 %, SB2 0.14-0.33 % (SB2's link6,
+# driven near resonance, 0.29 %: 1.60 % before the joints' compliance was in the model)
 DEFLECTION_BOUND = {"SB1": 1.5e-3, "SB2": 4e-3}
 
 
@@ -74,7 +74,7 @@ def test_coupled_six_bar_against_exudyn(case):
     for link in LINKS:
         k = f"{link}_midpoint_deflection"
         assert nrmse(r[k], d[k]) < DEFLECTION_BOUND[did], (did, k, nrmse(r[k], d[k]))
-    for k in PATHS:  # the issue's 0.1 %: measured <= 0.0053 %
+    for k in PATHS:  # the issue's 0.1 %: measured <= 0.0058 %
         assert _path_error(r[k], d[k]) < 1e-4, (did, k)
 
 

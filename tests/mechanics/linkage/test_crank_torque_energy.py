@@ -122,10 +122,10 @@ def balance(linkage, x, max_step, e_factor=1.0, consistent=True):
 CASES = {"FB1": FOUR_BAR_LINKAGE, "FB3": FOUR_BAR_LINKAGE, "SB1": SIX_BAR, "SB2": SIX_BAR}
 # measured (docs/validation.md, section 6, the whole run; `python docs/scripts/mechanism_energy.py
 # --reported`): the imbalance over the range of T with the reported torque, at 0.125 ms (0.25 ms)
-# FB1 3.9e-7 (3.9e-7), FB3 -9.3e-7 (-9.0e-7), SB1 3.4e-7 (3.5e-7), SB2 9.8e-7 (1.01e-6): the
-# model's, not the time step's (62.5 us: 3.9e-7, -9.4e-7, 3.3e-7, 9.7e-7); with the fixed
-# point's own joint forces 5.9e-3, 1.6e-2, 5.0e-4, 3.2e-3. FB4, not tested here, misses the
-# issue's 1e-6: -4.6e-6 (docs/validation.md says what is left)
+# FB1 3.9e-7 (3.9e-7), FB3 -9.4e-7 (-9.6e-7), SB1 3.3e-7 (3.0e-7), SB2 9.85e-7 (9.86e-7): the
+# model's, not the time step's (62.5 us: 3.9e-7, -9.4e-7, 3.3e-7, 9.8e-7; SB2 is within 1.5 % of
+# the bound); with the fixed point's own joint forces 5.9e-3, 1.6e-2, 5.0e-4, 3.2e-3. FB4, not
+# tested here, misses the 1e-6: -4.6e-6 (docs/validation.md says what is left)
 STEP = 1.25e-4
 BOUND = 1e-6
 
