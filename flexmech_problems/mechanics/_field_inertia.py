@@ -19,7 +19,7 @@ field or second order where the balance needs them (measured there):
 * the frame terms of the elastic field: ``(-omega^2 w + 2 omega u' + alpha u) n`` and
   ``(u'' - omega^2 u - 2 omega w' - alpha w) e`` (``u`` with ``u2``);
 * the moment of the axial inertia about the bent shape, ``-int w a_e dm`` (the lever arm
-  ``x_hat L e + w n``), with ``a_e`` the chord's axial acceleration and the bending field's
+  ``x_hat L e + w n``), with ``a_e`` the rigid link's axial acceleration and the bending field's
   Coriolis and tangential terms;
 * the moved chord: the moment arm ``x_hat dd`` of the rigid-body inertia, and the end force's
   arm ``L e + dd`` (:func:`moved_chord`).
@@ -34,34 +34,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._coupled import chord_shortening
 from ._link import combine
 
-__all__ = ["field_inertia", "moved_chord", "link_loads", "bilinear"]
-
-
-def bilinear(form, a, b):
-    """``sum_ij form[i, j] a[:, i] b[:, j]`` for modal states (n_t, m, N), in a fixed order (a
-    design's result does not depend on its batch, as ``_link.combine``)."""
-    acc = np.zeros_like(a[:, 0])
-    for i in range(a.shape[1]):
-        row = np.zeros_like(acc)
-        for j in range(b.shape[1]):
-            if form[i, j] != 0.0:
-                row = row + form[i, j] * b[:, j]
-        acc = acc + a[:, i] * row
-    return acc
+__all__ = ["field_inertia", "moved_chord", "link_loads"]
 
 
 def _foreshortening(bb, qb, qdb, qddb, length):
-    """``int_0^1 x_hat^k u2 dx_hat`` (k = 0, 1) and their first two rates (m, m/s, m/s^2)."""
+    """``int_0^1 x_hat^k u2 dx_hat`` (k = 0, 1) and their first two rates (m, m/s, m/s^2).
+
+    ``q^T F q / (2 L)`` and its rates ``q^T F q' / L``, ``(q'^T F q' + q^T F q'') / L`` are what
+    ``_coupled.chord_shortening`` computes for the form ``F`` (compiled, batch-independent)."""
     g0, g1, g2 = bb.geometric
-    out = []
-    for form in (g1 - 0.5 * g0, 0.5 * g2 - g0 / 6.0):
-        v0 = bilinear(form, qb, qb)
-        v1 = 2.0 * bilinear(form, qb, qdb)
-        v2 = 2.0 * (bilinear(form, qdb, qdb) + bilinear(form, qb, qddb))
-        out.append(tuple(v / (2.0 * length) for v in (v0, v1, v2)))
-    return out
+    return [chord_shortening(form, qb, qdb, qddb, length) for form in (g1 - 0.5 * g0, 0.5 * g2 - g0 / 6.0)]
 
 
 def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab):
@@ -107,7 +92,9 @@ def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab):
     # the lever: int w a_e dx_hat, a_e = a0 + a1 x_hat - 2 omega w' - alpha w (mass-normalised
     # modes: int w w' = q . q'); the axial modes' and u2's part of a_e on w is left out (FB3's
     # balance -1.06e-6 without, -0.93e-6 with them in an experiment, docs/validation.md section 6)
-    ww, wwd = (qb * qb).sum(axis=1), (qb * qdb).sum(axis=1)
+    ww, wwd = qb[:, 0] * qb[:, 0], qb[:, 0] * qdb[:, 0]
+    for i in range(1, qb.shape[1]):  # in a fixed order (a design's result does not depend on its batch)
+        ww, wwd = ww + qb[:, i] * qb[:, i], wwd + qb[:, i] * qdb[:, i]
     lever = acc["a0"] * w0 + acc["a1"] * w1 - 2.0 * omega * wwd - alpha * ww
     moment = mass * (an1 - lever / length)
     return moment, mass * an0, mass * ae0

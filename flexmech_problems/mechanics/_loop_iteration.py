@@ -70,7 +70,8 @@ def iterate_loop(build, n, n_nodes, geometric_stiffness):
     -------
     SimpleNamespace
         ``q, qd, qdd`` (n_out, m, N) the converged modal state; ``axial`` per link
-        (n_nodes, 3, N) N; ``d`` (n_nodes, N, n_joints, 2) the joints' elastic displacement (m);
+        (n_nodes, 3, N) N; ``d``, ``dd``, ``ddd`` (n_nodes, N, n_joints, 2) the joints' elastic
+        displacement (m), velocity (m/s) and acceleration (m/s^2);
         ``passes`` (N,) int, the propagations per design; ``converged``, ``unstable`` (N,) bool;
         ``ratios`` per link ``(buckling ratio, buckles)``; ``model`` (the chunk's loop model) and
         ``last`` (the last propagation's load and coupling).
@@ -146,6 +147,6 @@ def iterate_loop(build, n, n_nodes, geometric_stiffness):
                 full[:, :, go] = upd
         x_in[:, go] = x_next
         passes[go] += 1
-    d, _, _ = m0.joint(q, qd, np.where(unstable, 0.0, qdd), axial)
-    return SimpleNamespace(q=q, qd=qd, qdd=qdd, axial=axial, d=d, passes=passes, converged=converged,
+    d, dd, ddd = m0.joint(q, qd, np.where(unstable, 0.0, qdd), axial)
+    return SimpleNamespace(q=q, qd=qd, qdd=qdd, axial=axial, d=d, dd=dd, ddd=ddd, passes=passes, converged=converged,
                            unstable=unstable, statically=statically, ratios=ratios, model=m0, last=sub.last)

@@ -222,7 +222,8 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
         out[f"{name}_max_stress"] = stress["max_stress"]
         out[f"{name}_stress_amplitude"] = stress["stress_amplitude"]
     shared_outputs(out, k["th2"][node], l2, tr, cx + dcx, cy + dcy, bx.shape, w_all, mb, ma, ratios, omega)
-    out["crank_torque"] = tr(crank_torque(m0, fp.q, fp.qd, np.where(unstable, 0.0, fp.qdd), axial)[sel])
+    out["crank_torque"] = tr(crank_torque(m0, fp.q, fp.qd, np.where(unstable, 0.0, fp.qdd), axial,
+                                          joints=(fp.d, fp.dd, fp.ddd))[sel])
     out["coupling_passes"] = fp.passes
     out["_buckles"] = unstable
     out["_diverges"] = unstable & ~fp.statically
@@ -230,13 +231,14 @@ def simulate_chunk_coupled(x, props, grid, omega, zeta, n_el, initial_state_kind
     return out
 
 
-def crank_torque(m0, q, qd, qdd, axial):
+def crank_torque(m0, q, qd, qdd, axial, joints=None):
     """Driving torque (N*m, (n_out, N)) of the loop model ``m0`` for its converged modal state at
     the propagator's outputs: the moment about the crank pivot A (the origin) of the force of the
     crank pin B on the coupler, from both links' inertia on their moved chords
-    (``_field_inertia.link_loads``; the linkage engine's ``linkage._crank_torque`` in closed form)."""
+    (``_field_inertia.link_loads``; the linkage engine's ``linkage._crank_torque`` in closed form).
+    ``joints``: the joint's ``(d, dd, ddd)`` of that state (``m0.joint``'s, computed when None)."""
     inner = slice(1, -1)
-    d, _, ddd = m0.joint(q, qd, qdd, axial)
+    d, _, ddd = m0.joint(q, qd, qdd, axial) if joints is None else joints
     k, mb, ma = m0.k, m0.mb, m0.ma
     dcx, dcy = d[inner, :, 0, 0], d[inner, :, 0, 1]  # both links end at C, start at an unmoved pin
     loads = []

@@ -171,7 +171,7 @@ def test_coupled_batch_equals_row_by_row():
     for i in range(x.shape[0]):
         one = fm.simulate_four_bar(x[i], coupling="coupled")
         assert one["coupling_passes"] == batch["coupling_passes"][i]
-        for key in DEFL + PATHS + ("coupler_axial_force",):
+        for key in DEFL + PATHS + ("coupler_axial_force", "crank_torque"):
             np.testing.assert_array_equal(batch[key][i], one[key])
 
 

@@ -263,7 +263,8 @@ def simulate_chunk_coupled(linkage: Linkage, geo: dict, grid, omega, zeta, n_el,
                               m0.omegas_a[i], fp.ratios[i][0], omega)
     joint_outputs(out, linkage, k, node, disp, forces, n)
     # the driving torque of the whole kinematic field (docs/validation.md, section 6)
-    out["crank_torque"] = tr(crank_torque(linkage, m0, fp.q, fp.qd, np.where(fp.unstable, 0.0, fp.qdd), fp.axial)[sel])
+    out["crank_torque"] = tr(crank_torque(linkage, m0, fp.q, fp.qd, np.where(fp.unstable, 0.0, fp.qdd), fp.axial,
+                                          joints=(fp.d, fp.dd, fp.ddd))[sel])
     out["coupling_passes"] = fp.passes
     out["_buckles"] = fp.unstable
     out["_diverges"] = fp.unstable & ~fp.statically

@@ -21,18 +21,19 @@ from ._dynamics import pin_forces
 __all__ = ["crank_torque"]
 
 
-def crank_torque(linkage, model, q, qd, qdd, axial, consistent=True):
+def crank_torque(linkage, model, q, qd, qdd, axial, consistent=True, joints=None):
     """Driving torque (N*m, (n_out, N)) at the propagator's outputs (the grid's nodes 1 .. n - 2).
 
     ``model`` is the coupled linkage's loop model, ``q, qd, qdd`` (n_out, m, N) its converged
-    modal state and ``axial`` its links' axial-force coefficients; ``consistent=False`` gives
-    the torque of the fixed point's own joint forces (rigid chords, no frame terms), for the
-    tests that show what the terms change.
+    modal state and ``axial`` its links' axial-force coefficients; ``joints``, the joints'
+    ``(d, dd, ddd)`` of that state (``model.joint``'s, computed when None); ``consistent=False``
+    gives the torque of the fixed point's own joint forces (rigid chords, no frame terms), for
+    the tests that show what the terms change.
     """
     k, data, bb, ab, mb, ma = model.k, model.data, model.bb, model.ab, model.mb, model.ma
     flex = linkage.flexible_links
     inner = slice(1, -1)
-    d_all, _, ddd_all = model.joint(q, qd, qdd, axial)
+    d_all, _, ddd_all = model.joint(q, qd, qdd, axial) if joints is None else joints
     d = d_all[inner]
     zero = np.zeros(q.shape[:1] + q.shape[2:])
     disp = {name: (zero, zero) for name in linkage.joints}

@@ -111,7 +111,7 @@ def test_coupled_six_bar_batch_equals_row_by_row():
     for i, design in enumerate(DESIGNS):
         one = simulate_six_bar(design, coupling="coupled")
         assert one["coupling_passes"] == batch["coupling_passes"][i]
-        for k in PATHS + tuple(f"{nm}_midpoint_deflection" for nm in LINKS):
+        for k in PATHS + tuple(f"{nm}_midpoint_deflection" for nm in LINKS) + ("crank_torque",):
             np.testing.assert_array_equal(batch[k][i], one[k])
 
 
