@@ -1,7 +1,12 @@
 """Whole-mechanism energy balance of the coupled model: work of the driving torque against the
 change of kinetic + strain energy (docs/validation.md, section 6).
 
-Run from the repository root:  python docs/scripts/mechanism_energy.py
+Run from the repository root:  python docs/scripts/mechanism_energy.py [--reported]
+
+First the balance of the model's reported ``crank_torque`` (``--reported`` prints only that
+table: per design and step, the rigid limit, FB3 at stiffer moduli; U there includes the chords'
+mean axial strain energy E A delta^2 / (2 L)); then the experiment below that found the terms it
+takes.
 
 For one undamped design at a time (zeta = 0, 2 elements, quasi-static start) the coupled model's
 own kinematics of every flexible link, material point ``x_hat`` of its chord frame::
