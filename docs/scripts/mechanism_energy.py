@@ -325,7 +325,7 @@ def balance(linkage, x, max_step, e_factor=1.0, frame_terms=False, consistent=Fa
 
 def reported_table():
     """The balance of the model's reported ``crank_torque`` (docs/validation.md, section 6): per
-    design and step, its rigid limit, and FB3 at stiffer moduli (the remainder's order)."""
+    design and step, its rigid limit, and FB3 and FB4 at stiffer moduli (the remainder's order)."""
     cases = [(did, FOUR_BAR_LINKAGE if did.startswith("FB") else SIX_BAR, np.load(DATA / f"exudyn_{did}.npz")["design"])
              for did in ("FB1", "FB2", "FB3", "FB4", "SB1", "SB2")]
     print("| design | E | torque | max_step (ms) | imbalance / range of T | imbalance / range of U |")
@@ -334,7 +334,7 @@ def reported_table():
         rows = [(1.0, "71 GPa", "fixed point's own", False, 2.5e-4)]
         rows += [(1.0, "71 GPa", "crank_torque", True, ms) for ms in (1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5)]
         rows += [(1e6, "x 1e6 (rigid)", "crank_torque", True, 2.5e-4)]
-        if did == "FB3":
+        if did in ("FB3", "FB4"):
             rows += [(f, f"x {f:g}", "crank_torque", True, 2.5e-4) for f in (2.0, 4.0, 16.0)]
         for factor, label, name, rep, ms in rows:
             r_t, r_u, _, _ = balance(linkage, x, ms, factor, reported=rep)
