@@ -166,10 +166,14 @@ def residual_powers(linkage, diag):
 #: the consistent fixed point: the reported torque's terms in the fixed point's joint forces
 #: (from the previous pass's state; the chords moved by its joint displacement)
 ACTIVE = []
+BUSY = [False]
+
+
 def patched_model(*args):
     m = ORIG(*args)
     plain_solve = m.solve
     m.prev = {}
+
     def solve(load, ps, unstable):
         out = plain_solve(load, ps, unstable)
         m.prev.update(q=out[0], qd=out[1], qdd=out[2])
@@ -177,13 +181,17 @@ def patched_model(*args):
     m.solve = solve
     ACTIVE.append(m)
     return m
+
+
 ORIG = _coupled_model._loop_model
 plain_pin = pin_forces
-BUSY = [False]
+
+
 def pin_cons(linkage, kin, moments, resultants, sliders, joint_loads=None):
     if BUSY[0] or not ACTIVE or not ACTIVE[-1].prev or kin is not ACTIVE[-1].k:
         return plain_pin(linkage, kin, moments, resultants, sliders, joint_loads)
-    m = ACTIVE[-1]; p = m.prev
+    m = ACTIVE[-1]
+    p = m.prev
     q, qd, qdd = p["q"], p["qd"], p["qdd"]
     if q.shape[2] != moments[linkage.dyad_links[0]].shape[1]:
         return plain_pin(linkage, kin, moments, resultants, sliders, joint_loads)
@@ -205,7 +213,8 @@ def pin_cons(linkage, kin, moments, resultants, sliders, joint_loads=None):
         rel = (ddx * c + ddy * s, -ddx * s + ddy * c)
         mass = lk["rho_a"] * lk["L"]
         if nm in flex:
-            j = flex.index(nm); mb, ma = m.mb, m.ma
+            j = flex.index(nm)
+            mb, ma = m.mb, m.ma
             sb, sa = slice(j * mb, (j + 1) * mb), slice(len(flex) * mb + j * ma, len(flex) * mb + (j + 1) * ma)
             pad = at_all_nodes
             dm, dfn, dfe = field_inertia(mass, lk["L"], kl["w"][1:-1], kl["al"][1:-1],
@@ -215,12 +224,11 @@ def pin_cons(linkage, kin, moments, resultants, sliders, joint_loads=None):
             moms[nm] = moms[nm] + dm
             rx, ry = res[nm]
             res[nm] = (rx + dfe * c - dfn * s, ry + dfe * s + dfn * c)
-        # moved chord: acc = rigid only approx (extra unknown here)
+        # the moved chord's arm of the rigid-body inertia only (the joints' part is a pass behind)
         acc = lk["rigid"]
         c2, s2, moms[nm] = moved_chord(mass, lk["L"], c, s, acc, rel, moms[nm])
         chords[nm] = {"c": c2, "s": s2}
     return plain_pin(linkage, {"links": chords, "sliders": {}}, moms, res, sliders, joint_loads)
-
 
 
 def main():
