@@ -29,6 +29,7 @@ from .._link import (
     DIVERGENCE_SCALE,
     at_all_nodes,
     axial_force_coefficients,
+    extrapolated_to_all_nodes,
     combine,
     end_normal_force,
     initial_state,
@@ -41,6 +42,7 @@ from .._loop_iteration import iterate_loop
 from ..modal import propagate_fast
 from ..sections import rod_section
 from ..stress import link_mass
+from ._crank_torque import crank_torque
 from ._dynamics import pin_forces
 from ._kinematics import linkage_kinematics
 from ._model import RRP, Linkage
@@ -116,8 +118,8 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
             for j, nm in enumerate(flex):
                 lk = data[nm]
                 qb = qdd[:, j * mb : (j + 1) * mb]
-                moments[nm] = moments[nm] + at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[1], qb))
-                fn = at_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[0], qb))
+                moments[nm] = moments[nm] + extrapolated_to_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[1], qb))
+                fn = extrapolated_to_all_nodes(lk["rho_a"] * lk["L"] * combine(bb.load[0], qb))
                 rx, ry = resultants[nm]
                 resultants[nm] = (rx - fn * lk["s"], ry + fn * lk["c"])
         f_end, _ = pin_forces(linkage, k, moments, resultants, {})
@@ -162,7 +164,7 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
                 continue
             j = flex.index(nm)
             sl = slice(j * mb, (j + 1) * mb)
-            short = [at_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl],
+            short = [extrapolated_to_all_nodes(v) for v in chord_shortening(bb.geometric[0], q[:, sl], qd[:, sl], qdd[:, sl],
                                                                data[nm]["L"])]
             b.append(elongation(axial_forces[j], nm) - short[0])
             r1, r2 = delta_rates[j]
@@ -260,6 +262,9 @@ def simulate_chunk_coupled(linkage: Linkage, geo: dict, grid, omega, zeta, n_el,
         flexible_link_outputs(out, nm, lk, qb, w_mid, u_rel, fp.axial[i][node], bb, n_el, m0.omegas_b[i],
                               m0.omegas_a[i], fp.ratios[i][0], omega)
     joint_outputs(out, linkage, k, node, disp, forces, n)
+    # the driving torque of the whole kinematic field (docs/validation.md, section 6)
+    out["crank_torque"] = tr(crank_torque(linkage, m0, fp.q, fp.qd, np.where(fp.unstable, 0.0, fp.qdd), fp.axial,
+                                          joints=(fp.d, fp.dd, fp.ddd))[sel])
     out["coupling_passes"] = fp.passes
     out["_buckles"] = fp.unstable
     out["_diverges"] = fp.unstable & ~fp.statically

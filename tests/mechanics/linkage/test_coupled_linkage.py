@@ -63,8 +63,8 @@ def case(request):
 
 
 # the Eq. (24) error of each link's midpoint deflection, 8 elements, 1 ms (docs/validation.md
-# section 6; the issue's target 0.5 %): measured SB1 0.050-0.11 %, SB2 0.14-0.32 % (SB2's link6,
-# driven near resonance, 0.26 %: 1.60 % before the joints' compliance was in the model)
+# section 6; the issue's target 0.5 %): measured SB1 0.053-0.13 %, SB2 0.14-0.33 % (SB2's link6,
+# driven near resonance, 0.29 %: 1.60 % before the joints' compliance was in the model)
 DEFLECTION_BOUND = {"SB1": 1.5e-3, "SB2": 4e-3}
 
 
@@ -74,7 +74,7 @@ def test_coupled_six_bar_against_exudyn(case):
     for link in LINKS:
         k = f"{link}_midpoint_deflection"
         assert nrmse(r[k], d[k]) < DEFLECTION_BOUND[did], (did, k, nrmse(r[k], d[k]))
-    for k in PATHS:  # the issue's 0.1 %: measured <= 0.0053 %
+    for k in PATHS:  # the issue's 0.1 %: measured <= 0.0058 %
         assert _path_error(r[k], d[k]) < 1e-4, (did, k)
 
 
@@ -111,7 +111,7 @@ def test_coupled_six_bar_batch_equals_row_by_row():
     for i, design in enumerate(DESIGNS):
         one = simulate_six_bar(design, coupling="coupled")
         assert one["coupling_passes"] == batch["coupling_passes"][i]
-        for k in PATHS + tuple(f"{nm}_midpoint_deflection" for nm in LINKS):
+        for k in PATHS + tuple(f"{nm}_midpoint_deflection" for nm in LINKS) + ("crank_torque",):
             np.testing.assert_array_equal(batch[k][i], one[k])
 
 
@@ -192,11 +192,12 @@ def test_undamped_elastic_energy_balance_of_the_coupled_six_bar_closes():
     # through the modal loads g and the time-varying stiffness K(t) = diag(omega^2) + C(t),
     #   d/dt [ |q'|^2 / 2 + q^T K(t) q / 2 ] = q' . g + q^T K'(t) q / 2,
     # integrated over the run equals the change of the elastic kinetic + strain energy of all
-    # four links. Measured over the run less 4 steps at each end (the grid's end nodes repeat
-    # their neighbours' axial forces, so the coupling's rate there is one-sided: over the whole
-    # run that adds an end error that falls only as h, 1.1e-6 (SB1) and 2.9e-5 (SB2) at 16 us);
-    # inside, the imbalance falls as h^2: 3.7e-5 and 8.2e-5 at 0.25 ms, 1.6e-7 and 1.3e-7 at
-    # 16 us, the step of this test (docs/validation.md section 6)
+    # four links. Over the whole run the imbalance falls as h^2: 4.1e-5 (SB1) and 4.4e-5 (SB2)
+    # at 0.25 ms, 2.6e-6 and 2.2e-6 at 62.5 us, 1.6e-7 and 1.3e-7 at 16 us, the step of this test
+    # (docs/validation.md section 6). (When the grid's end nodes repeated their neighbours' axial
+    # forces and chord shortening, the coupling's rate there was one-sided and the whole run's
+    # imbalance fell only as h, 1.1e-6 and 2.9e-5 at 16 us; they are extrapolated now,
+    # _link.extrapolated_to_all_nodes)
     from flexmech_problems.mechanics._checks import check_time_grid
     from flexmech_problems.mechanics._grid import internal_grid
     from flexmech_problems.mechanics.linkage import SIX_BAR
@@ -210,7 +211,7 @@ def test_undamped_elastic_energy_balance_of_the_coupled_six_bar_closes():
         geo = resolve(SIX_BAR, x[None], {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0})
         diag = {}
         simulate_chunk_coupled(SIX_BAR, geo, grid, 26.18, 0.0, 2, "elastic", "quasi-static", True, True, diag)
-        imbalance, kinetic_range = elastic_energy_imbalance(diag, grid.h, skip=4)
+        imbalance, kinetic_range = elastic_energy_imbalance(diag, grid.h)
         assert abs(imbalance) < 1e-6 * kinetic_range, (i, imbalance, kinetic_range)
 
 
@@ -254,7 +255,7 @@ def test_a_rigid_link_keeps_its_length_in_the_loop():
     linkage = dataclasses.replace(SIX_BAR, links=(Link(name="link5", flexible=False),))
     x = DESIGNS[0]
     cpl, sub = simulate_linkage(linkage, x, coupling="coupled"), simulate_linkage(linkage, x)
-    assert cpl.valid and set(cpl) - set(sub) == {"coupling_passes"}
+    assert cpl.valid and set(cpl) - set(sub) == {"coupling_passes", "crank_torque"}
     assert "link5_midpoint_deflection" not in cpl
     for k in ("coupler", "follower", "link6"):
         assert nrmse(cpl[f"{k}_midpoint_deflection"], sub[f"{k}_midpoint_deflection"]) < 1e-3, k
