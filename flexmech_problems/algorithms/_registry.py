@@ -212,7 +212,15 @@ def _das_dennis(n_obj: int, max_points: int):
     return get_reference_directions("das-dennis", n_obj, n_partitions=p)
 
 
-def get_algorithm(name: str, *, pop_size: int = 50, n_obj: int | None = None, **kwargs: Any) -> Algorithm:
+#: how get_algorithm builds GA, DE and PSO: pymoo's classes, their array versions (the same runs
+#: bit for bit, a fraction of pymoo's per-individual bookkeeping), or the array version where it
+#: reproduces the configuration and pymoo's otherwise
+IMPLEMENTATIONS = ("pymoo", "array", "auto")
+_ARRAY_NAMES = ("GA", "DE", "PSO")
+
+
+def get_algorithm(name: str, *, pop_size: int = 50, n_obj: int | None = None, implementation: str = "pymoo",
+                  **kwargs: Any) -> Algorithm:
     """Build an algorithm by name.
 
     Parameters
@@ -247,12 +255,17 @@ def get_algorithm(name: str, *, pop_size: int = 50, n_obj: int | None = None, **
         ``n_obj`` for NSGA3/MOEAD.
     """
     key = _canonical(name)
+    if implementation not in IMPLEMENTATIONS:
+        raise ValueError(f"{key}: implementation must be one of {', '.join(map(repr, IMPLEMENTATIONS))}; "
+                         f"got {implementation!r}")
     pop_size = _check_pop_size(key, pop_size)
     if n_obj is not None and (isinstance(n_obj, (bool, np.bool_))
                               or not isinstance(n_obj, (numbers.Integral, np.integer)) or not 1 <= n_obj <= 10):
         raise ValueError(f"{key}: n_obj must be an integer in [1, 10]; got {_fmt(n_obj)}")
     try:
-        algorithm = _build(key, pop_size, n_obj, kwargs)
+        algorithm = _build(key, pop_size, n_obj, dict(kwargs))
+        if implementation != "pymoo" and key in _ARRAY_NAMES:
+            algorithm = _array_version(key, algorithm, pop_size, kwargs, implementation)
     except (ValueError, TypeError):
         raise
     except Exception as exc:  # pymoo raises bare Exceptions for some options (e.g. a DE variant)
@@ -264,12 +277,28 @@ def get_algorithm(name: str, *, pop_size: int = 50, n_obj: int | None = None, **
     return algorithm
 
 
-def _build(key, pop_size, n_obj, kwargs):
+def _array_version(key, algorithm, pop_size, kwargs, implementation):
+    """The array subclass of ``algorithm``'s class, built with the same arguments, when it
+    reproduces the configuration; else ``algorithm`` (``"auto"``) or a ``ValueError`` (``"array"``)."""
+    from ._array_base import unsupported
+
+    reason = unsupported(algorithm)
+    if reason is not None:
+        if implementation == "auto":
+            return algorithm
+        raise ValueError(f"{key}: implementation='array' does not reproduce pymoo with {reason}; "
+                         "use implementation='pymoo' (or 'auto')")
+    return _build(key, pop_size, None, dict(kwargs), array=True)
+
+
+def _build(key, pop_size, n_obj, kwargs, array=False):
 
     if key == "GA":
         from pymoo.algorithms.soo.nonconvex.ga import GA
 
         _check_options(key, kwargs, [GA], ["pop_size"])
+        if array:
+            from ._array_ga import ArrayGA as GA
         kwargs.setdefault("eliminate_duplicates", True)
         return GA(pop_size=pop_size, **kwargs)
     if key == "DE":
@@ -278,11 +307,15 @@ def _build(key, pop_size, n_obj, kwargs):
         # DE sets eliminate_duplicates itself and builds selection, n_diffs and crossover from variant
         _check_options(key, kwargs, [DE, Variant],
                        ["pop_size", "selection", "n_diffs", "crossover", "eliminate_duplicates", "mating", "survival"])
+        if array:
+            from ._array_de import ArrayDE as DE
         return DE(pop_size=pop_size, **kwargs)
     if key == "PSO":
         from pymoo.algorithms.soo.nonconvex.pso import PSO
 
         _check_options(key, kwargs, [PSO], ["pop_size"])
+        if array:
+            from ._array_pso import ArrayPSO as PSO
         return PSO(pop_size=pop_size, **kwargs)
     if key == "SA":
         from ._sa import SA
