@@ -2,6 +2,7 @@
 
 Run:  python benchmarks/run_breakdown.py [--problems slider-crank-combined,four-bar-combined]
                                          [--seeds 2] [--repeat 2] [--lockstep 1]
+                                         [--implementations auto,pymoo]
 
 For each of the paper's seven algorithms, whole runs of the campaign's budget (population 50,
 12,500 evaluations) through the campaign's own runner (``campaigns.runner.run_one``, or
@@ -14,6 +15,11 @@ wall clock):
 * ``tracker``: the best-so-far callback of the campaign record (``BestSoFar.notify``);
 * ``algorithm``: the rest, the algorithm's own loop (for GA, DE and PSO, pymoo's code:
   mating, survival, its Population/Individual bookkeeping), termination and set-up.
+
+``--implementations auto,pymoo`` times GA, DE and PSO with each ``get_algorithm``
+implementation in turn (``auto``, what campaigns run: the array loops; ``pymoo``: pymoo's own),
+interleaved repetition by repetition so that both see the same machine load; rows are labelled
+``GA/auto``, ``GA/pymoo``. The other algorithms have one implementation.
 
 Per run, the minimum over ``--repeat`` repetitions of the median over the seeds. The last line
 extrapolates to the paper campaign (``studies/paper.toml``: 2,100 slider-crank and 700 four-bar
@@ -71,8 +77,9 @@ class _Clock:
         return original
 
 
-def _measure(problem, algorithm, seeds, lockstep):
-    specs = [RunSpec(campaign="bench", problem=problem, algorithm=algorithm, seed=s, pop_size=50, n_evals=12500)
+def _measure(problem, algorithm, seeds, lockstep, implementation="auto"):
+    specs = [RunSpec(campaign="bench", problem=problem, algorithm=algorithm, seed=s, pop_size=50, n_evals=12500,
+                     algorithm_options={"implementation": implementation})
              for s in seeds]
     clock = _Clock()
     originals = [(cls, name, clock.wrap(cls, name, part)) for cls, name, part in
@@ -104,7 +111,10 @@ def main(argv=None):
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--lockstep", type=int, default=1, help="seeds run together (campaign --lockstep K)")
+    ap.add_argument("--implementations", default="auto",
+                    help="get_algorithm implementations of GA, DE and PSO, timed in turn (e.g. auto,pymoo)")
     args = ap.parse_args(argv)
+    impls = args.implementations.split(",")
     problems = args.problems.split(",")
     seeds = list(range(1, args.seeds + 1))
     run_one(RunSpec(campaign="warm", problem=problems[0], algorithm="DE", seed=1, pop_size=50, n_evals=500))
@@ -117,20 +127,25 @@ def main(argv=None):
         run_one(RunSpec(campaign="warm", problem=problem, algorithm="DE", seed=1, pop_size=50, n_evals=500))
         totals = []
         for algorithm in args.algorithms.split(","):
-            best = None
+            labels = impls if algorithm.upper() in ("GA", "DE", "PSO") else ["auto"]
+            best = {}
             for _ in range(args.repeat):
-                runs = _measure(problem, algorithm, seeds, args.lockstep)
-                med = statistics.median(r[0] for r in runs)
-                parts = {k: statistics.median(r[1][k] for r in runs) for k in PARTS}
-                if best is None or med < best[0]:
-                    best = (med, parts)
-            total, parts = best
-            model, evaluator, tracker = parts["model"], parts["evaluator"], parts["tracker"]
-            rest = total - model - evaluator - tracker
-            totals.append(total)
-            print(f"{problem:24s} {algorithm:9s} {total:6.3f} {model:6.3f} {evaluator:9.3f} {tracker:7.3f} {rest:9.3f}")
+                for impl in labels:  # interleaved: every implementation once per repetition
+                    runs = _measure(problem, algorithm, seeds, args.lockstep, impl)
+                    med = statistics.median(r[0] for r in runs)
+                    parts = {k: statistics.median(r[1][k] for r in runs) for k in PARTS}
+                    if impl not in best or med < best[impl][0]:
+                        best[impl] = (med, parts)
+            for impl in labels:
+                total, parts = best[impl]
+                model, evaluator, tracker = parts["model"], parts["evaluator"], parts["tracker"]
+                rest = total - model - evaluator - tracker
+                if impl == labels[0]:  # the campaign's mean: the first implementation named
+                    totals.append(total)
+                name = algorithm if len(labels) == 1 else f"{algorithm}/{impl}"
+                print(f"{problem:24s} {name:9s} {total:6.3f} {model:6.3f} {evaluator:9.3f} {tracker:7.3f} {rest:9.3f}")
         mean[problem] = float(np.mean(totals))
-        print(f"{problem:24s} {'mean':9s} {mean[problem]:6.3f}")
+        print(f"{problem:24s} {'mean':9s} {mean[problem]:6.3f}  ({impls[0]} for GA, DE, PSO)")
     sc = mean.get("slider-crank-combined")
     fb = mean.get("four-bar-combined")
     if sc is not None and fb is not None:

@@ -96,13 +96,19 @@ class RunSpec:
 
 def _algorithm(spec):
     """The run's pymoo algorithm: the paper's seven by ``get_algorithm``, the benchmark suite's
-    (pymoo CMA-ES, Optuna TPE and CMA-ES samplers) by ``suite_algorithm``."""
+    (pymoo CMA-ES, Optuna TPE and CMA-ES samplers) by ``suite_algorithm``.
+
+    GA, DE and PSO are built with ``implementation="auto"`` (unless the run's options name
+    one): pymoo's algorithms with their loops on arrays wherever that reproduces the
+    configuration, the same runs bit for bit at a fraction of pymoo's bookkeeping
+    (``docs/performance.md``, "Algorithm loop cost")."""
     from ..algorithms import get_algorithm
     from ..suite import SUITE_ALGORITHMS, suite_algorithm
 
     if spec.algorithm in SUITE_ALGORITHMS:
         return suite_algorithm(spec.algorithm, pop_size=spec.pop_size, **spec.algorithm_options)
-    return get_algorithm(spec.algorithm, pop_size=spec.pop_size, **spec.algorithm_options)
+    options = {"implementation": "auto", **spec.algorithm_options}
+    return get_algorithm(spec.algorithm, pop_size=spec.pop_size, **options)
 
 
 def _iso(t):

@@ -95,6 +95,7 @@ def test_two_campaign_processes_sharing_one_store(tmp_path, reference):
 
 def test_a_failed_run_is_stored_with_its_traceback_and_resume_retries_it(tmp_path, reference, monkeypatch):
     import pymoo.optimize
+    from pymoo.algorithms.soo.nonconvex.pso import PSO
 
     _, ref_db = reference
     cfg = write_tiny_toml(tmp_path / "tiny.toml", seeds=2)
@@ -102,7 +103,7 @@ def test_a_failed_run_is_stored_with_its_traceback_and_resume_retries_it(tmp_pat
     original = pymoo.optimize.minimize
 
     def flaky(problem, algorithm, termination, seed=None, **kw):
-        if seed == 2 and type(algorithm).__name__ == "PSO":
+        if seed == 2 and isinstance(algorithm, PSO):  # pymoo's PSO or its array version (campaigns')
             raise RuntimeError("simulated crash")
         return original(problem, algorithm, termination, seed=seed, **kw)
 
