@@ -8,7 +8,10 @@ For each of our ICA, ABC, AC (ACO_R) and SA and, in the same run, pymoo's DE, GA
 and the time spent inside ``problem.evaluate`` (wrapped). ``outside`` is the difference per
 generation: the algorithm's update code, pymoo's population bookkeeping, survival and
 termination. The goal of issue 15: ``outside / evaluation <= 1`` for ICA, ABC, AC and SA.
-Minima over ``--repeat`` runs (seed 1); on a shared machine read the ratios.
+pymoo's DE, GA and PSO run twice, interleaved repetition by repetition: pymoo's own classes
+(``DE``) and their array versions (``DE/array``: ``get_algorithm(..., implementation="array")``,
+the same runs bit for bit). Minima over ``--repeat`` runs (seed 1); on a shared machine read the
+ratios.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ OURS = ("ICA", "ABC", "AC", "SA")
 PYMOO = ("DE", "GA", "PSO")
 
 
-def _run(problem, name, gens, seed=1):
+def _run(problem, name, gens, seed=1, implementation="pymoo"):
     spent = [0.0]
     evaluate = problem.evaluate
 
@@ -40,7 +43,7 @@ def _run(problem, name, gens, seed=1):
 
     problem.evaluate = timed
     try:
-        algorithm = fm.get_algorithm(name, pop_size=50)
+        algorithm = fm.get_algorithm(name, pop_size=50, implementation=implementation)
         t0 = time.perf_counter()
         res = minimize(problem, algorithm, ("n_gen", gens), seed=seed, verbose=False)
         total = time.perf_counter() - t0
@@ -64,16 +67,19 @@ def main(argv=None):
     print(f"{'algorithm':10s} {'evals':>6s} {'run s':>7s} {'eval ms/gen':>12s} {'outside ms/gen':>15s} "
           f"{'outside/eval':>13s}")
     for name in OURS + PYMOO:
-        best = None
+        impls = ("pymoo", "array") if name in PYMOO else ("pymoo",)
+        best = {}
         for _ in range(args.repeat):
-            total, ev, n_gen, n_eval = _run(problem, name, args.gens)
-            if best is None or total < best[0]:
-                best = (total, ev, n_gen, n_eval)
-        total, ev, n_gen, n_eval = best
-        out = (total - ev) / n_gen
-        print(f"{name:10s} {n_eval:6d} {total:7.3f} {1e3 * ev / n_gen:12.2f} {1e3 * out:15.2f} "
-              f"{out / (ev / n_gen):13.2f}")
-
+            for impl in impls:  # interleaved: both see the same load
+                run = _run(problem, name, args.gens, implementation=impl)
+                if impl not in best or run[0] < best[impl][0]:
+                    best[impl] = run
+        for impl in impls:
+            total, ev, n_gen, n_eval = best[impl]
+            out = (total - ev) / n_gen
+            label = name if impl == "pymoo" else f"{name}/array"
+            print(f"{label:10s} {n_eval:6d} {total:7.3f} {1e3 * ev / n_gen:12.2f} {1e3 * out:15.2f} "
+                  f"{out / (ev / n_gen):13.2f}")
 
 if __name__ == "__main__":
     np.seterr(all="ignore")

@@ -15,6 +15,9 @@ equations in pure module-level functions (``_ica``, ``_abc``, ``_acor``,
 :func:`get_algorithm` builds any of ``GA, SA, DE, PSO, ICA, ABC, AC`` (and
 ``NSGA2, NSGA3, MOEAD``) by name with comparable evaluation budgets; :func:`run_lockstep` runs
 one algorithm for several seeds together, their populations evaluated in one call per generation.
+:class:`ArrayGA`, :class:`ArrayDE` and :class:`ArrayPSO` are pymoo's GA, DE and PSO with their
+generation loops on numpy arrays, the same runs bit for bit (``get_algorithm(...,
+implementation="array")``; campaigns use them).
 """
 
 from ._abc import (
@@ -26,6 +29,9 @@ from ._abc import (
     select_scouts,
 )
 from ._acor import ACOR, acor_sigma, acor_weights, sample_ants, update_archive
+from ._array_de import ArrayDE
+from ._array_ga import ArrayGA
+from ._array_pso import ArrayPSO
 from ._common import (
     SingleObjectiveMetaheuristic,
     feasibility_first_argsort,
@@ -61,6 +67,10 @@ __all__ = [
     "ICA",
     "SA",
     "SingleObjectiveMetaheuristic",
+    # pymoo's GA, DE and PSO, their loops on arrays (bit-identical runs)
+    "ArrayDE",
+    "ArrayGA",
+    "ArrayPSO",
     # factory
     "ALGORITHM_NAMES",
     "ALIASES",

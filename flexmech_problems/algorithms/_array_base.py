@@ -150,7 +150,7 @@ class ArrayLoopMixin:
 
     # -- pymoo hooks ----------------------------------------------------------
 
-    def infill(self):
+    def infill(self) -> Population | None:
         """``Algorithm.infill``: the array algorithms' own infills carry ``n_gen``/``n_iter``
         already (:func:`~._array_steps.infill_population`), so only the first is set here."""
         if self.problem is None:
