@@ -278,3 +278,18 @@ def test_campaign_runs_use_the_array_loops():
     spec = RunSpec(campaign="c", problem="slider-crank-combined", algorithm="PSO", seed=1, pop_size=10, n_evals=100,
                    algorithm_options={"implementation": "pymoo"})
     assert type(_algorithm(spec)) is PSO
+
+
+@pytest.mark.parametrize("name", ["GA", "DE", "PSO"])
+def test_save_history_and_verbose_output_are_pymoos(name, capsys):
+    """pymoo's save_history (a deep copy of the algorithm per generation) and its verbose table
+    (PSO's with w, c1, c2 and the strategy) come out the same."""
+    out = []
+    for cls in PAIRS[name]:
+        res = minimize(Plateaus(), cls(pop_size=10, evaluator=BulkEvaluator()), ("n_gen", 6), seed=7,
+                       save_history=True, verbose=True)
+        text = capsys.readouterr().out
+        hist = [(get_array(h.pop, "X").tobytes(), get_array(h.opt, "F").tobytes()) for h in res.history]
+        out.append((text, hist))
+    assert len(out[0][1]) == 6 and out[0][0].count("\n") >= 6
+    assert out[0] == out[1]
