@@ -21,6 +21,10 @@
     NSGA3    pymoo NSGA3, Das-Dennis directions   pop_size
     MOEAD    pymoo MOEAD, Das-Dennis directions   number of directions (<= pop_size;
                                                   = pop_size for 2 objectives)
+
+GA, DE and PSO come as pymoo's classes (``implementation="pymoo"``, the default) or as their
+array versions ``ArrayGA``, ``ArrayDE``, ``ArrayPSO`` (``"array"``, or ``"auto"`` where they
+reproduce the configuration): the same runs bit for bit, a fraction of pymoo's bookkeeping.
 """
 
 from __future__ import annotations
