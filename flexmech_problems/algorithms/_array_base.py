@@ -17,6 +17,8 @@ from ._array_steps import cv_eps, optimum_index, population_arrays
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from typing import Any
+
     from pymoo.core.algorithm import Algorithm
 
 __all__ = ["VERIFIED_PYMOO", "ArrayLoopMixin", "unsupported"]
@@ -153,16 +155,17 @@ class ArrayLoopMixin:
     def infill(self) -> Population | None:
         """``Algorithm.infill``: the array algorithms' own infills carry ``n_gen``/``n_iter``
         already (:func:`~._array_steps.infill_population`), so only the first is set here."""
-        if self.problem is None:
+        alg: Any = self  # a mixin: the attributes are pymoo's Algorithm's
+        if alg.problem is None:
             raise Exception("Please call `setup(problem)` before calling next().")
-        if not self.is_initialized:
-            self._initialize()
-            infills = self._initialize_infill()
+        if not alg.is_initialized:
+            alg._initialize()
+            infills = alg._initialize_infill()
             if infills is not None:
-                infills.set("n_gen", self.n_iter)
-                infills.set("n_iter", self.n_iter)
+                infills.set("n_gen", alg.n_iter)
+                infills.set("n_iter", alg.n_iter)
             return infills
-        return self._infill()
+        return alg._infill()
 
     def _set_optimum(self):
         """``filter_optimum(self.pop, least_infeasible=True)`` for one objective."""
