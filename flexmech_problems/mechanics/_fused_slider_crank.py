@@ -26,6 +26,7 @@ import numpy as np
 
 from . import beam
 from ._link import DIVERGENCE_SCALE, _D0, too_deformed
+from ._fused_coupled import propagate_coupled as _propagate_coupled
 from ._options import ModelOptions
 from .modal import interval_weights
 from .sections import rod_section
@@ -128,37 +129,6 @@ def _apply1_py(cm, cdm, q, qd, c, cd):  # pragma: no mutate block (numba)
         cd[a] = accd
 
 
-def _coupling_flat_py(pc, dpc, gt, node, ct, cdt):  # pragma: no mutate block (numba)
-    # _coupling_at without the test on every entry, transposed and flattened (ct[b * mb + a] is
-    # C[a, b]; gt[jj] is G_jj flattened the same way): every entry sums the same products in the
-    # same order (jj ascending), so LLVM can vectorise across entries. A skipped product p * 0 is
-    # +-0 for a finite p, and adding +-0 leaves a sum that starts at +0.0 unchanged (it is never
-    # -0.0), so the result is bit-identical to _coupling_at for finite pc, dpc (the caller checks)
-    ne = ct.shape[0]
-    for e in range(ne):
-        ct[e] = 0.0
-        cdt[e] = 0.0
-    for jj in range(gt.shape[0]):
-        p, dp = pc[node, jj], dpc[node, jj]
-        for e in range(ne):
-            ct[e] += p * gt[jj, e]
-            cdt[e] += dp * gt[jj, e]
-
-
-def _apply_flat_py(ct, cdt, mb, q, qd, c, cd):  # pragma: no mutate block (numba)
-    # _apply1 on the flattened transposed matrices, rows innermost (vectorisable): each c[a]
-    # still adds its products in b order from 0.0, so the sums are bit-identical to _apply1's
-    for i in range(c.shape[0]):
-        c[i] = 0.0
-        cd[i] = 0.0
-    for b in range(mb):
-        qb = q[b]
-        qdb = qd[b]
-        for a in range(mb):
-            c[a] += ct[b * mb + a] * qb
-            cd[a] += cdt[b * mb + a] * qb + ct[b * mb + a] * qdb
-
-
 def _solve_py(a, b, x):  # pragma: no mutate block (numba)
     # Gaussian elimination with partial pivoting of one small system (a is overwritten); a
     # singular or non-finite system gives non-finite x, masked later as in the reference path
@@ -238,11 +208,13 @@ def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rh
     _solve(amat, tmp, qd0)
 
 
-def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, has_c, q0, qd0, h,
+def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, has_c, q0, qd0, h,
                   r, start, n_t, rates, qs, qds, qdds, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1):  # pragma: no mutate block (numba)
     # one design's PECE propagation, the recurrences of modal._kernel_py (the coupling from one
     # matrix per node: the same sums regrouped, equal to rounding); keeps
-    # the requested outputs and returns the peak |q| over every output (NaN if any is NaN)
+    # the requested outputs and returns the peak |q| over every output (NaN if any is NaN).
+    # Without coupling, or entry by entry (skipping zero entries) for a design with a non-finite
+    # coupling coefficient (masked later); _fused_coupled.propagate_coupled takes the others
     m = q0.shape[0]
     n_out = load.shape[0] - 2
     peak = 0.0
@@ -258,22 +230,9 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
     mb = gm.shape[1]
     cm = np.zeros((mb, mb))
     cdm = np.zeros((mb, mb))
-    ct = np.zeros(mb * mb)
-    cdt = np.zeros(mb * mb)
-    # the flat, vectorisable route gives the same bits when every coefficient is finite; a design
-    # with a non-finite one (masked later) keeps the route that skips zero entries
-    flat = True
     if has_c:
-        for k in range(pc.shape[0]):
-            for jj in range(gt.shape[0]):
-                if not (np.isfinite(pc[k, jj]) and np.isfinite(dpc[k, jj])):
-                    flat = False
-        if flat:
-            _coupling_flat(pc, dpc, gt, 1, ct, cdt)
-            _apply_flat(ct, cdt, mb, qk, qdk, c0, cd0)
-        else:
-            _coupling_at(pc, dpc, gm, 1, cm, cdm)
-            _apply1(cm, cdm, qk, qdk, c0, cd0)
+        _coupling_at(pc, dpc, gm, 1, cm, cdm)
+        _apply1(cm, cdm, qk, qdk, c0, cd0)
     for k in range(n_out):
         if k > 0:
             for i in range(m):
@@ -295,22 +254,15 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
                     pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
                     qk[i] = pi / wd[n, i]
                     qdk[i] = pr + s2r[n, i] * qk[i]
-                if flat:
-                    _coupling_flat(pc, dpc, gt, k + 1, ct, cdt)
-                    _apply_flat(ct, cdt, mb, qk, qdk, c1, cd1)
-                else:
-                    _coupling_at(pc, dpc, gm, k + 1, cm, cdm)
-                    _apply1(cm, cdm, qk, qdk, c1, cd1)
+                _coupling_at(pc, dpc, gm, k + 1, cm, cdm)
+                _apply1(cm, cdm, qk, qdk, c1, cd1)
                 for i in range(m):
                     b1 = h * cd1[i]
                     zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - wcr[n, i, 3] * b1
                     zi[i] = zci[i] - wci[n, i, 2] * c1[i] - wci[n, i, 3] * b1
                     qk[i] = zi[i] / wd[n, i]
                     qdk[i] = zr[i] + s2r[n, i] * qk[i]
-                if flat:
-                    _apply_flat(ct, cdt, mb, qk, qdk, c0, cd0)
-                else:
-                    _apply1(cm, cdm, qk, qdk, c0, cd0)
+                _apply1(cm, cdm, qk, qdk, c0, cd0)
             else:
                 for i in range(m):
                     zr[i] = zcr[i]
@@ -378,7 +330,7 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
     c1 = np.empty(m)
     cd1 = np.empty(m)
     two_h = 2.0 * h
-    # the coupling matrices transposed and flattened, for _coupling_flat
+    # the coupling matrices transposed and flattened, for _fused_coupled.propagate_coupled
     gt = np.empty((ncol, mb * mb))
     for jj in range(ncol):
         for a in range(mb):
@@ -452,9 +404,20 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                                         + 1.5 / h * pc[n_nodes - 1, jj])
         for attempt in range(2):
             _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-            peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, has_c,
-                              q0, qd0, h, r, start, n_t, elastic, qs, qds, qdds, zr, zi, zcr, zci, qk, qdk,
-                              c0, cd0, c1, cd1)
+            # the coupled step in one function when every coefficient is finite: the same bits as
+            # the entry-by-entry route, which skips zero entries (p * 0 is NaN for p = inf)
+            flat = has_c
+            for k in range(n_nodes if has_c else 0):
+                for jj in range(ncol):
+                    if not (np.isfinite(pc[k, jj]) and np.isfinite(dpc[k, jj])):
+                        flat = False
+            if flat:
+                peak = _propagate_coupled(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, mb,
+                                          q0, qd0, h, r, start, n_t, elastic, qs, qds, qdds)
+            else:
+                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, has_c,
+                                  q0, qd0, h, r, start, n_t, elastic, qs, qds, qdds, zr, zi, zcr, zci, qk, qdk,
+                                  c0, cd0, c1, cd1)
             if attempt == 1 or n_geo == 0 or buckles[n]:
                 break
             if peak == peak and not peak > DIVERGENCE_SCALE * l3:
@@ -559,15 +522,12 @@ if _numba is not None:
     _slider_rates = _njit(slider_guide_rates)
     _apply1 = _njit(_apply1_py)
     _coupling_at = _njit(_coupling_at_py)
-    _coupling_flat = _njit(_coupling_flat_py)
-    _apply_flat = _njit(_apply_flat_py)
     _solve = _njit(_solve_py)
     _start = _njit(_start_py)
     _propagate = _njit(_propagate_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
     _screen = _slider_rates = _apply1 = _coupling_at = _solve = _start = _propagate = _kernel = None
-    _coupling_flat = _apply_flat = None
 
 
 # ---------------------------------------------------------------------------------------------

@@ -93,33 +93,47 @@ def test_fused_rows_do_not_depend_on_their_batch():
             np.testing.assert_array_equal(one[k][0], whole[k][i], err_msg=k)
 
 
-def test_flat_coupling_route_is_bit_identical_to_the_entry_by_entry_one():
-    # the kernel builds C = sum_j p_j G_j and applies it on the transposed, flattened matrices
-    # without a test per entry (so the loops vectorise); for finite coefficients that must give
+def test_coupled_step_is_bit_identical_to_the_entry_by_entry_route():
+    # for finite coupling coefficients the kernel propagates with _fused_coupled.propagate_coupled
+    # (C = sum_j p_j G_j transposed and flat, no test per entry, no calls in the step); it must give
     # the same bits as the entry-by-entry route that skips zero entries (kept for the others)
     from flexmech_problems.mechanics import _fused_slider_crank as k
+    from flexmech_problems.mechanics._fused_coupled import propagate_coupled
     from flexmech_problems.mechanics.beam import bending_basis
 
     rng = np.random.default_rng(11)
-    for n_el in (2, 3):
+    for n_el, ma, rotating, r, start in ((2, 2, True, 1, 0), (3, 3, False, 3, 2), (2, 2, False, 2, 1)):
         geo = bending_basis(n_el).geometric
         mb = geo.shape[1]
-        gm = np.ascontiguousarray(np.concatenate([geo, np.eye(mb)[None]]))  # + the rotating frame
+        gm = np.ascontiguousarray(np.concatenate([geo] + ([np.eye(mb)[None]] if rotating else [])))
         gt = np.ascontiguousarray(gm.transpose(0, 2, 1).reshape(gm.shape[0], mb * mb))
-        pc = rng.standard_normal((9, gm.shape[0])) * 10.0 ** rng.integers(-8, 8, (9, gm.shape[0]))
-        dpc = rng.standard_normal(pc.shape) * 1e3
-        pc[2] = 0.0  # a node without axial force: zeros and signed zeros through both routes
-        pc[3, 0] = -0.0
-        cm, cdm = np.empty((mb, mb)), np.empty((mb, mb))
-        ct, cdt = np.empty(mb * mb), np.empty(mb * mb)
-        for node in range(pc.shape[0]):
-            k._coupling_at(pc, dpc, gm, node, cm, cdm)
-            k._coupling_flat(pc, dpc, gt, node, ct, cdt)
-            np.testing.assert_array_equal(ct.reshape(mb, mb).T.view(np.int64), cm.view(np.int64))
-            np.testing.assert_array_equal(cdt.reshape(mb, mb).T.view(np.int64), cdm.view(np.int64))
-            q, qd = rng.standard_normal(mb + 2), rng.standard_normal(mb + 2)
-            c_a, cd_a, c_b, cd_b = (np.full(mb + 2, np.nan) for _ in range(4))
-            k._apply1(cm, cdm, q, qd, c_a, cd_a)
-            k._apply_flat(ct, cdt, mb, q, qd, c_b, cd_b)
-            np.testing.assert_array_equal(c_b.view(np.int64), c_a.view(np.int64))
-            np.testing.assert_array_equal(cd_b.view(np.int64), cd_a.view(np.int64))
+        m, n_nodes, n_des = mb + ma, 40, 3
+        n_t = (n_nodes - 3 - start) // r + 1
+        load = rng.standard_normal((n_nodes, m))
+        pc = rng.standard_normal((n_nodes, gm.shape[0])) * 10.0 ** rng.integers(-4, -1, (n_nodes, gm.shape[0]))
+        dpc = 0.1 * rng.standard_normal(pc.shape)
+        pc[5] = 0.0  # a node without axial force: zeros and signed zeros through both routes
+        pc[6, 0] = -0.0
+        # a stable step: |e^{sh}| < 1, weights of the size the modal weights have
+        ang = rng.uniform(0, np.pi, (n_des, m))
+        mag = rng.uniform(0.5, 0.99, (n_des, m))
+        er, ei = mag * np.cos(ang), mag * np.sin(ang)
+        wlr, wli, wcr, wci = (0.1 * rng.standard_normal((n_des, m, 4)) for _ in range(4))
+        s2r, tz, om2 = -rng.uniform(0, 1, (n_des, m)), rng.uniform(0, 1, (n_des, m)), rng.uniform(1, 9, (n_des, m))
+        wd = rng.uniform(1.0, 3.0, (n_des, m))
+        q0, qd0, h = rng.standard_normal(m), rng.standard_normal(m), 4e-3
+        for n in range(n_des):
+            outs = []
+            for route in ("flat", "entry"):
+                qs, qds, qdds = (np.full((n_t, m), np.nan) for _ in range(3))
+                if route == "flat":
+                    peak = propagate_coupled(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, mb,
+                                             q0, qd0, h, r, start, n_t, True, qs, qds, qdds)
+                else:
+                    sc = [np.empty(m) for _ in range(10)]
+                    peak = k._propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, True,
+                                        q0, qd0, h, r, start, n_t, True, qs, qds, qdds, *sc)
+                outs.append((np.array([peak]), qs, qds, qdds))
+            assert np.isfinite(outs[1][1]).all() and 0.0 < outs[1][0][0] < 1e6  # a real, bounded run
+            for a, b in zip(*outs):
+                np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
