@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._fused_coupled import propagate_coupled_links as _propagate_coupled_links
 from ._fused_slider_crank import _solve
 from ._link import DIVERGENCE_SCALE
 
@@ -119,7 +120,8 @@ def _block_matrix_py(src, gm, mb, om2, amat, diag):  # pragma: no mutate block (
 def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0, qd0, h,
                   r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):  # pragma: no mutate block (numba)
     # one design's PECE propagation (the recurrences of modal._kernel_py, the coupling from one
-    # matrix per link and node); keeps q at the output times and, per link, the elastic
+    # matrix per link and node): the kernel's route without coupling, and the step-by-step
+    # reference of the coupled one (_step); keeps q at the output times and, per link, the elastic
     # transverse inertia sum_i load1_i qdd_i at every step (racc); returns the peak |q| over
     # every step (NaN if any is NaN)
     m = q0.shape[0]
@@ -195,6 +197,17 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
             o += 1
             nxt += r
     return peak
+
+
+def _step_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0, qd0, h,
+             r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):  # pragma: no mutate block (numba)
+    # the coupled model through _fused_coupled.propagate_coupled_links (one function, no calls in
+    # the step; the same bits as _propagate's coupled route, which the tests compare it with)
+    if has_c:
+        return _propagate_coupled_links(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo,
+                                        gm.shape[1], q0, qd0, h, r, start, n_t, bl1, racc, qs, keep_r)
+    return _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0, qd0,
+                      h, r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r)
 
 
 def _rates_py(pc, dpc, h):  # pragma: no mutate block (numba)
@@ -406,7 +419,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
         scale = DIVERGENCE_SCALE * min(l3, l4)
         correct = geo and not unstable  # this pass's accelerations correct the axial forces
         _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-        peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0,
+        peak = _step(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0,
                           qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1,
                           cm, cdm, correct)
         if geo and not unstable:
@@ -429,7 +442,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _fill_geo(pc, ncoef, den, True, n_geo)
                 _rates(pc, dpc, h)
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
+                peak = _step(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
                                   c0, cd0, c1, cd1, cm, cdm, False)
                 if not peak <= scale:  # the correction tipped it over
@@ -439,7 +452,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                 _fill_geo(pc, ncoef, den, False, n_geo)
                 _rates(pc, dpc, h)
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
-                peak = _propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
+                peak = _step(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
                                   c0, cd0, c1, cd1, cm, cdm, False)
         buckles[n] = unstable
@@ -557,11 +570,12 @@ if _numba is not None:
     _block_matrix = _njit(_block_matrix_py)
     _start = _njit(_start_py)
     _propagate = _njit(_propagate_py)
+    _step = _njit(_step_py)
     _rates = _njit(_rates_py)
     _fill_geo = _njit(_fill_geo_py)
     _not_pd = _njit(_not_pd_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _coupling_at = _apply2 = _block_matrix = _start = _propagate = _rates = _fill_geo = _not_pd = _kernel = None
+    _coupling_at = _apply2 = _block_matrix = _start = _propagate = _step = _rates = _fill_geo = _not_pd = _kernel = None
 
 kernel = _kernel

@@ -154,3 +154,51 @@ def test_coupling_matrices_equal_the_entry_by_entry_sums_bit_for_bit():
                     accd += refd[a, b] * q[o + b] + ref[a, b] * qd[o + b]
                 assert c[o + a] == acc and cd[o + a] == accd
         assert c[-1] == 0.0 and cd[-1] == 0.0
+
+
+def test_coupled_step_is_bit_identical_to_the_step_by_step_route():
+    # the kernel propagates the coupled model with _fused_coupled.propagate_coupled_links (one
+    # function, no calls in the step); it must give the same bits as _propagate's coupled route,
+    # which builds and applies the coupling through _coupling_at and _apply2 (checked above)
+    from flexmech_problems.mechanics import _fused_four_bar_kernel as k
+    from flexmech_problems.mechanics._fused_coupled import propagate_coupled_links
+    from flexmech_problems.mechanics.beam import bending_basis
+
+    rng = np.random.default_rng(13)
+    for n_el, rotating, r, start, keep_r in ((2, True, 1, 0, True), (3, False, 3, 2, False), (2, True, 2, 1, False)):
+        geo = bending_basis(n_el).geometric
+        n_geo, mb = geo.shape[0], geo.shape[1]
+        gm = np.ascontiguousarray(np.concatenate([geo] + ([np.eye(mb)[None]] if rotating else [])))
+        gt = np.ascontiguousarray(gm.transpose(0, 2, 1).reshape(gm.shape[0], mb * mb))
+        m, n_nodes, n_des = 2 * mb + 2 * (n_el - 1) + 2, 40, 3
+        n_t = (n_nodes - 3 - start) // r + 1
+        load = rng.standard_normal((n_nodes, m))
+        pc = rng.standard_normal((n_nodes, 2, gm.shape[0])) * 10.0 ** rng.integers(-4, -1, (n_nodes, 2, gm.shape[0]))
+        dpc = 0.1 * rng.standard_normal(pc.shape)
+        pc[5] = 0.0  # a node without axial force
+        pc[6, 0, 0] = -0.0
+        ang = rng.uniform(0, np.pi, (n_des, m))
+        mag = rng.uniform(0.5, 0.99, (n_des, m))  # a stable step: |e^{sh}| < 1
+        er, ei = mag * np.cos(ang), mag * np.sin(ang)
+        wlr, wli, wcr, wci = (0.1 * rng.standard_normal((n_des, m, 4)) for _ in range(4))
+        s2r, tz, om2 = -rng.uniform(0, 1, (n_des, m)), rng.uniform(0, 1, (n_des, m)), rng.uniform(1, 9, (n_des, m))
+        wd = rng.uniform(1.0, 3.0, (n_des, m))
+        bl1 = rng.standard_normal(mb)
+        q0, qd0, h = rng.standard_normal(m), rng.standard_normal(m), 4e-3
+        for n in range(n_des):
+            outs = []
+            for route in ("one function", "step by step"):
+                qs = np.full((n_t, m), np.nan)
+                racc = np.full((2, n_nodes - 2), np.nan)
+                if route == "one function":
+                    peak = propagate_coupled_links(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt,
+                                                   n_geo, mb, q0, qd0, h, r, start, n_t, bl1, racc, qs, keep_r)
+                else:
+                    sc = [np.empty(m) for _ in range(10)] + [np.empty((2, mb * mb)), np.empty((2, mb * mb))]
+                    peak = k._propagate(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
+                                        True, q0, qd0, h, r, start, n_t, bl1, racc, qs, *sc, keep_r)
+                outs.append((np.array([peak]), qs, racc))
+            assert np.isfinite(outs[1][1]).all() and 0.0 < outs[1][0][0] < 1e6  # a real, bounded run
+            assert np.isfinite(outs[1][2]).all() == keep_r
+            for a, b in zip(*outs):
+                np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
