@@ -54,43 +54,54 @@ def available() -> bool:
 # ---------------------------------------------------------------------------------------------
 # compiled parts (plain Python below, compiled with numba when it is importable)
 
+def _axial_py(c2k, s2k, omega, om2, m_s, l2, l3, lam, rho_a_l, den):  # pragma: no mutate block (numba)
+    # the rod's axial-force coefficients N / (rho A L^2) (constant, linear, quadratic in x / L)
+    # from rigid-body dynamics at one grid node (cos and sin of the crank angle)
+    s3 = -lam * s2k
+    c3 = np.sqrt(1.0 - s3 * s3)
+    w3 = -l2 * omega * c2k / (l3 * c3)
+    al3 = (l2 * om2 * s2k + l3 * w3**2 * s3) / (l3 * c3)
+    a = -l2 * om2 * c2k - l3 * al3 * s3 - l3 * w3**2 * c3
+    a_ax = -l2 * om2 * c2k
+    a_ay = -l2 * om2 * s2k
+    a_t0 = -a_ax * s3 + a_ay * c3
+    a_t1 = al3 * l3
+    a_a0 = a_ax * c3 + a_ay * s3
+    a_a1 = -(w3**2) * l3
+    f_n = rho_a_l * (0.5 * a_t0 + a_t1 / 3.0)
+    f_e = (-m_s * a + f_n * s3) / c3
+    n1 = rho_a_l * a_a0
+    n2 = 0.5 * rho_a_l * a_a1
+    n0 = f_e - n1 - n2
+    return n0 / den, n1 / den, n2 / den
+
+
 def _screen_py(c2, s2, omega, m_s, l2v, l3v, rho_av, rho_alv, g00, wb0sq, ratio, pw):  # pragma: no mutate block (numba)
     # the rod's axial force from rigid-body dynamics at every node and its buckling quotient,
-    # as mechanics._link.buckling (first mode's Rayleigh quotient; the worst node's coefficients)
+    # as mechanics._link.buckling (first mode's Rayleigh quotient; the worst node's coefficients).
+    # The quotients first, in a loop without branches that vectorises (its divisions and square
+    # root are most of the cost), then the worst node and its coefficients again: the same
+    # operations on the same values, so the same bits as one pass that kept them on the way
     n_nodes = c2.shape[0]
     om2 = omega**2
+    quo = np.empty(n_nodes)
     for n in range(l2v.shape[0]):
         l2, l3, rho_a_l = l2v[n], l3v[n], rho_alv[n]
         den = rho_av[n] * l3**2
         lam = l2 / l3
+        for k in range(n_nodes):
+            p0, p1, p2 = _axial(c2[k], s2[k], omega, om2, m_s, l2, l3, lam, rho_a_l, den)
+            quo[k] = (p0 * g00[0] + p1 * g00[1] + p2 * g00[2]) / wb0sq[n]
         worst = -1
         qmin = 0.0
         nan = False
         for k in range(n_nodes):
-            s3 = -lam * s2[k]
-            c3 = np.sqrt(1.0 - s3 * s3)
-            w3 = -l2 * omega * c2[k] / (l3 * c3)
-            al3 = (l2 * om2 * s2[k] + l3 * w3**2 * s3) / (l3 * c3)
-            a = -l2 * om2 * c2[k] - l3 * al3 * s3 - l3 * w3**2 * c3
-            a_ax = -l2 * om2 * c2[k]
-            a_ay = -l2 * om2 * s2[k]
-            a_t0 = -a_ax * s3 + a_ay * c3
-            a_t1 = al3 * l3
-            a_a0 = a_ax * c3 + a_ay * s3
-            a_a1 = -(w3**2) * l3
-            f_n = rho_a_l * (0.5 * a_t0 + a_t1 / 3.0)
-            f_e = (-m_s * a + f_n * s3) / c3
-            n1 = rho_a_l * a_a0
-            n2 = 0.5 * rho_a_l * a_a1
-            n0 = f_e - n1 - n2
-            p0, p1, p2 = n0 / den, n1 / den, n2 / den
-            quo = (p0 * g00[0] + p1 * g00[1] + p2 * g00[2]) / wb0sq[n]
-            if quo != quo:
+            if quo[k] != quo[k]:
                 nan = True
-            if worst < 0 or quo < qmin:
+            if worst < 0 or quo[k] < qmin:
                 worst = k
-                qmin = quo
-                pw[n, 0], pw[n, 1], pw[n, 2] = p0, p1, p2
+                qmin = quo[k]
+        pw[n, 0], pw[n, 1], pw[n, 2] = _axial(c2[worst], s2[worst], omega, om2, m_s, l2, l3, lam, rho_a_l, den)
         ratio[n] = np.nan if nan else max(-qmin, 0.0)
     return 0
 
@@ -518,6 +529,7 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
 # trampolines of mutation testing (docs/testing.md); tests compare this path with the numpy one
 if _numba is not None:
     _njit = _numba.njit(cache=True, error_model="numpy")
+    _axial = _numba.njit(cache=True, error_model="numpy", inline="always")(_axial_py)
     _screen = _njit(_screen_py)
     _slider_rates = _njit(slider_guide_rates)
     _apply1 = _njit(_apply1_py)
@@ -527,7 +539,7 @@ if _numba is not None:
     _propagate = _njit(_propagate_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _screen = _slider_rates = _apply1 = _coupling_at = _solve = _start = _propagate = _kernel = None
+    _axial = _screen = _slider_rates = _apply1 = _coupling_at = _solve = _start = _propagate = _kernel = None
 
 
 # ---------------------------------------------------------------------------------------------
