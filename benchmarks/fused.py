@@ -14,7 +14,8 @@ Prints the machine (CPU model, cores) and, at one batch size, the designs/s of
   midpoint deflection, slider velocity and acceleration, three Eq. 24 errors), in two layouts:
   designs innermost (vectorisable across designs) and one design per iteration. Its modal
   weights come from the same numpy ``interval_weights`` call, inside the timing. No input checks,
-  no masks: the yardstick of issue 15.
+  no masks: the yardstick of issue 15. It is timed in both rounds (paper preset and default
+  model), each ratio against the loops of its own round.
 
 for the paper preset (kinematic slider, no geometric stiffness, no rotating-frame term) and the
 default full model, with the ratios. ``--memory N`` also evaluates N designs through the problem
@@ -310,21 +311,24 @@ def main(argv=None):
                 "problem.evaluate, reference path": evaluate_reference}
         if not opts:
             runs.pop("problem.evaluate, reference path")
-        if opts is PAPER:
-            from flexmech_problems.mechanics._checks import check_time_grid
-            from flexmech_problems.mechanics._grid import internal_grid
+        # the yardstick, the paper preset's operations, is timed in both rounds (on this round's
+        # designs): each ratio is against the loop timed beside it, so that a shared machine's
+        # changing speed between the rounds does not enter the ratio
+        from flexmech_problems.mechanics._checks import check_time_grid
+        from flexmech_problems.mechanics._grid import internal_grid
 
-            t, dt, n_pre = check_time_grid(p.t)
-            grid = internal_grid(dt, n_pre, t.size, 4e-3)
-            target = np.ascontiguousarray(np.stack([tgt[k] for k in KEYS]))
-            for name, loop in (("minimal loop, designs innermost", _loop_designs_inner),
-                               ("minimal loop, one design per iteration", _loop_design_outer)):
-                def minimal(loop=loop):
-                    return _minimal(loop, x, target, grid.times, grid.h, t.size)
+        t, dt, n_pre = check_time_grid(p.t)
+        grid = internal_grid(dt, n_pre, t.size, 4e-3)
+        target = np.ascontiguousarray(np.stack([tgt[k] for k in KEYS]))
+        for name, loop in (("minimal loop, designs innermost", _loop_designs_inner),
+                           ("minimal loop, one design per iteration", _loop_design_outer)):
+            def minimal(loop=loop):
+                return _minimal(loop, x, target, grid.times, grid.h, t.size)
+            if opts is PAPER:
                 # the yardstick does the same work: its errors are the kernel's to rounding
                 dev = np.nanmax(np.abs(minimal() - fused()["errors"]) / np.abs(fused()["errors"]))
                 print(f"{name}: largest relative difference of its errors from the fused kernel's {dev:.1e}")
-                runs[name] = minimal
+            runs[name] = minimal
         for f in runs.values():
             f()
         row = _interleaved(runs, n, args.repeat, clock)
@@ -340,11 +344,10 @@ def main(argv=None):
     for name in names:
         cells = [f"{rate[lab][name]:14.0f}" if name in rate[lab] else f"{'':14s}" for lab in rate]
         print(f"{name:40s} {' '.join(cells)}")
-    yard = max(rate["paper preset"]["minimal loop, designs innermost"],
-               rate["paper preset"]["minimal loop, one design per iteration"])
-    print("ratios:")
+    print("ratios (each against the fastest minimal loop, the paper preset's operations, timed in the same round):")
     for lab in rate:
         r = rate[lab]
+        yard = max(r["minimal loop, designs innermost"], r["minimal loop, one design per iteration"])
         print(f"  {lab}: fused {r['fused'] / r['reference']:.2f}x faster than the reference; problem.evaluate "
               f"takes {r['fused'] / r['problem.evaluate']:.2f}x the time of the fused call and "
               f"{yard / r['problem.evaluate']:.2f}x that of the fastest minimal loop (paper preset)")
