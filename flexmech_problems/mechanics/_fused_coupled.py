@@ -5,7 +5,11 @@ recurrences of :mod:`.modal`) for a design whose coupling coefficients are all f
 coupling matrix ``C = sum_j p_j G_j`` and its rate are built at every grid node and applied to
 the predictor and the corrector with the same products summed in the same order as the
 entry-by-entry route, so the results are the same bits
-(``tests/mechanics/test_fused_slider_crank.py`` checks both routes against each other).
+(``tests/mechanics/test_fused_slider_crank.py`` checks both routes against each other). That
+route skips the zero entries of the modal matrices, this one adds their products: for a finite
+coefficient ``p * 0`` is ``+-0``, and adding ``+-0`` to a sum that starts at ``+0.0`` leaves it
+unchanged (the sum is never ``-0.0``), which is why the kernel takes this route only when every
+coefficient is finite.
 :func:`propagate_coupled_links` is the same for the four-bar's two links (a coupling block per
 link, the rotating-frame term on the diagonal), the coupled route of
 :func:`._fused_four_bar_kernel._propagate_py` (``tests/mechanics/test_fused_four_bar.py``).
