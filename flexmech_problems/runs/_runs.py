@@ -294,7 +294,9 @@ def _best_objective(tracker):
 
 
 def _run_one(problem, name, config, *, objective_of, running, progress, index, count, label, role):
-    algorithm = get_algorithm(name, pop_size=config["pop"], n_obj=problem.n_obj)
+    # GA, DE and PSO with their loops on arrays where that reproduces pymoo's run bit for bit
+    # (the campaigns do the same; docs/performance.md, "Algorithm loop cost")
+    algorithm = get_algorithm(name, pop_size=config["pop"], n_obj=problem.n_obj, implementation="auto")
     # every algorithm gets the same number of evaluations (as the campaigns do): ICA's
     # generations evaluate only its colonies and ACO_R's start with an archive of k designs, so
     # a count of generations would give them unequal budgets
