@@ -1,0 +1,271 @@
+"""Where FB4's whole-mechanism imbalance comes from (docs/validation.md, section 6, "FB4's
+remainder"). Experiments on the model's own runs, not the model.
+
+Run from the repository root:  python docs/scripts/fb4_remainder.py
+
+FB4, 2 elements, undamped, quasi-static start, the fixed point to 1e-10; the imbalance is the
+work of the reported ``crank_torque`` less the change of T + U (T and U as
+tests/mechanics/linkage/test_crank_torque_energy.py computes them), over the range of T. It prints
+
+* the running imbalance per eighth of a revolution (0.125 ms; the trapezoid's running work with
+  its Euler-Maclaurin end correction h^2 / 12 (P'(t) - P'(0)), so the running value is O(h^4)
+  and does not swing with the power's high-frequency content) with the coupler's axial force
+  over its Euler load and its first bending mode's amplitude there;
+* one link made (nearly) rigid, E x 1e4 on that link alone (which link carries it);
+* the moduli of both links scaled (E x 0.9 - 4) with the coupler's first bending frequency over
+  the crank's, the change of that mode's energy over the run, and the imbalance in J (does it
+  follow a resonance or a power of the elastic field);
+* the imbalance after each of 8 revolutions (FB4, FB3, FB1; 0.25 ms): a leak per revolution or
+  a periodic error sampled at the run's end;
+* FB4 at 2, 3, 4 and 8 elements per link (0.25 ms);
+* the kinetic energy split by order in the elastic field (rigid-body and joints R, first-order
+  field 1, the foreshortening u2 of second order 2): the change over the run of each product;
+* the coupler's geometric stiffness energy and parametric powers against the running imbalance.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from tests.mechanics.linkage import test_crank_torque_energy as te  # noqa: E402
+from flexmech_problems.mechanics.linkage import FOUR_BAR_LINKAGE as FB  # noqa: E402
+from flexmech_problems.mechanics.linkage._crank_torque import crank_torque  # noqa: E402
+
+X = np.load(te.DATA / "exudyn_FB4.npz")["design"]
+INNER = slice(1, -1)
+
+
+def run(ms, e_links=None):
+    grid, diag = te.simulate(FB, X, ms, link_e_factor=e_links)
+    power = te.OMEGA * crank_torque(FB, diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"])[:, 0]
+    kinetic, strain = te.field_energy(FB, diag)
+    return grid, diag, power, kinetic, strain
+
+
+def end_imbalance(h, power, kinetic, strain):
+    """(J, over the range of T) at the last even output, Simpson's rule as the test."""
+    n = (power.size - 1) // 2 * 2
+    work = h / 3 * (power[0] + 4 * power[1:n:2].sum() + 2 * power[2:n - 1:2].sum() + power[n])
+    j = work - (kinetic[n] + strain[n] - kinetic[0] - strain[0])
+    return j, j / np.ptp(kinetic), n
+
+
+def running(h, power, kinetic, strain):
+    work = np.concatenate([[0.0], np.cumsum(0.5 * h * (power[1:] + power[:-1]))])
+    dp = np.gradient(power, h)
+    work -= h * h / 12 * (dp - dp[0])
+    return (work - (kinetic + strain - kinetic[0] - strain[0])) / np.ptp(kinetic)
+
+
+def mode1_energy(diag, link):
+    m, q, qd = diag["model"], diag["q"], diag["qd"]
+    j = FB.flexible_links.index(link)
+    lk = m.data[link]
+    om = m.omegas_b[j][0, 0]
+    return 0.5 * lk["rho_a"][0] * lk["L"][0] * (qd[:, j * m.mb, 0] ** 2 + om**2 * q[:, j * m.mb, 0] ** 2), om
+
+
+def kinetic_by_order(linkage, diag):
+    """Per link the parts of T (J, (n_out,)): V = V_R + V_1 + V_2 (rigid body and joints; axial
+    modes, bending and their frame rotation; the foreshortening u2 e and its rotation om u2 n);
+    RR = |V_R|^2 / 2, R1 = V_R . V_1, 11, R2, 12, 22 alike (times rho A dx)."""
+    m0, q, qd, qdd, axial = diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"]
+    k, data, mb, ma, flex = m0.k, m0.data, m0.mb, m0.ma, linkage.flexible_links
+    inner = slice(1, -1)
+    _, dd_all, _ = m0.joint(q, qd, qdd, axial)
+    dd = dd_all[inner]
+    xs, ws, psi, axr, smat, sfull = te._quadrature(te.N_EL)
+    zero = np.zeros(q.shape[:1] + q.shape[2:])
+    vel = {name: (zero, zero) for name in linkage.joints}
+    for i, name in enumerate(m0.joints):
+        vel[name] = (dd[:, :, i, 0], dd[:, :, i, 1])
+    out = {key: {nm: np.zeros(q.shape[0]) for nm in linkage.dyad_links} for key in ("RR", "R1", "11", "R2", "12", "22")}
+    for nm in linkage.dyad_links:
+        lk = data[nm]
+        length, c, s, w = lk["L"][0], lk["c"][inner, :1], lk["s"][inner, :1], k["links"][nm]["w"][inner, :1]
+        vsx, vsy = (v[inner, :1] for v in k["joints"][lk["start"]]["v"])
+        (dsx, dsy), (dex, dey) = vel[lk["start"]], vel[lk["end"]]
+        ax_, ay_ = vsx + dsx, vsy + dsy
+        bx_, by_ = -length * w * s + dex - dsx, length * w * c + dey - dsy
+        v_r = (ax_ + xs * bx_, ay_ + xs * by_)
+        g = xs.size
+        if nm in flex:
+            j = flex.index(nm)
+            qb, qdb = q[:, j * mb : (j + 1) * mb, 0], qd[:, j * mb : (j + 1) * mb, 0]
+            off = len(flex) * mb + j * ma
+            qa, qda = q[:, off : off + ma, 0], qd[:, off : off + ma, 0]
+            wf, wd = qb @ psi.T, qdb @ psi.T
+            s_x = np.einsum("ta,gab,tb->tg", qb, smat, qb)
+            s_xd = 2 * np.einsum("ta,gab,tb->tg", qb, smat, qdb)
+            s_1, s_1d = np.einsum("ta,ab,tb->t", qb, sfull, qb), 2 * np.einsum("ta,ab,tb->t", qb, sfull, qdb)
+            u1, ud1 = qa @ axr.T, qda @ axr.T
+            u2 = (xs * s_1[:, None] - s_x) / (2 * length)
+            ud2 = (xs * s_1d[:, None] - s_xd) / (2 * length)
+        else:
+            wf = wd = u1 = ud1 = u2 = ud2 = np.zeros((q.shape[0], g))
+        e1, n1 = ud1 - w * wf, wd + w * u1
+        e2, n2 = ud2, w * u2
+        v1 = (e1 * c - n1 * s, e1 * s + n1 * c)
+        v2 = (e2 * c - n2 * s, e2 * s + n2 * c)
+        half = 0.5 * lk["rho_a"][0] * length
+        def dot(a, b, half=half):
+            return half * ((a[0] * b[0] + a[1] * b[1]) @ ws)
+        for key, (a, b, twice) in {"RR": (v_r, v_r, 1), "R1": (v_r, v1, 2), "11": (v1, v1, 1),
+                                   "R2": (v_r, v2, 2), "12": (v1, v2, 2), "22": (v2, v2, 1)}.items():
+            out[key][nm] = twice * dot(a, b)
+    return out
+
+
+def where_table():
+    grid, diag, power, kinetic, strain = run(1.25e-4)
+    r = running(grid.h, power, kinetic, strain)
+    m = diag["model"]
+    lk = m.data["coupler"]
+    ncr = np.pi**2 * lk["E"][0] * lk["inertia"][0] / lk["L"][0] ** 2
+    nn = diag["axial"][0][INNER][:, :, 0]
+    ratio = (nn[:, 0] + nn[:, 1] / 2 + nn[:, 2] / 3) / ncr  # mean tension over the Euler load
+    theta = np.degrees(te.OMEGA * grid.h * np.arange(r.size))
+    print(f"FB4, 0.125 ms: imbalance at the end {end_imbalance(grid.h, power, kinetic, strain)[1]:.2e} of T's range")
+    print("| revolution | theta_2 (deg) | running imbalance gained | coupler N / N_cr | coupler |q_1| (m) |")
+    print("|---|---|---|---|---|")
+    edges = np.linspace(0, r.size - 1, 17).astype(int)
+    for i, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        print(f"| {i // 8 + 1} | {theta[a] % 360:.0f}-{(theta[b] - 1e-9) % 360 + 1e-9:.0f} | {r[b] - r[a]:+.2e} | "
+              f"{ratio[a:b].min():+.3f} .. {ratio[a:b].max():+.3f} | {np.abs(diag['q'][a:b, 0, 0]).max():.1e} |")
+    print()
+    return grid, diag, power, kinetic, strain
+
+
+def link_table():
+    print("| link made rigid (E x 1e4) | imbalance / range of T (0.125 ms) |")
+    print("|---|---|")
+    for link in ("coupler", "follower"):
+        grid, _, power, kinetic, strain = run(1.25e-4, {link: 1e4})
+        print(f"| {link} | {end_imbalance(grid.h, power, kinetic, strain)[1]:+.2e} |", flush=True)
+    print()
+
+
+def modulus_table():
+    print("| E (both links) | coupler f_1 / f_crank | coupler mode-1 energy gained (J) | imbalance (J) | "
+          "imbalance / range of T |")
+    print("|---|---|---|---|---|")
+    for f in (0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.5, 2.0, 4.0):
+        grid, diag, power, kinetic, strain = run(2.5e-4, {nm: f for nm in FB.flexible_links})
+        j, rel, n = end_imbalance(grid.h, power, kinetic, strain)
+        e1, om = mode1_energy(diag, "coupler")
+        print(f"| x {f:g} | {om / te.OMEGA:.3f} | {e1[n] - e1[0]:+.2e} | {j:+.2e} | {rel:+.2e} |", flush=True)
+    print()
+
+
+def order_table():
+    grid, diag, power, kinetic, strain = run(2.5e-4)
+    j, _, n = end_imbalance(grid.h, power, kinetic, strain)
+    parts = kinetic_by_order(FB, diag)
+    print(f"FB4, 0.25 ms: imbalance {j:+.2e} J; change over the run of each part of T (J):")
+    print("| part | coupler | follower |")
+    print("|---|---|---|")
+    for key, d in parts.items():
+        print(f"| {key} | " + " | ".join(f"{d[nm][n] - d[nm][0]:+.2e}" for nm in FB.flexible_links) + " |")
+    print()
+
+
+def revolutions_table(revs=8):
+    import pytest
+
+    from flexmech_problems.mechanics import _loop_iteration
+    from flexmech_problems.mechanics._checks import check_time_grid
+    from flexmech_problems.mechanics._grid import internal_grid
+    from flexmech_problems.mechanics.linkage import _coupled_model
+    from flexmech_problems.mechanics.linkage._kinematics import resolve
+
+    print(f"| design | imbalance / range of T after revolution 1 .. {revs} (0.25 ms) |")
+    print("|---|---|")
+    period = 2 * np.pi / te.OMEGA
+    for did in ("FB4", "FB3", "FB1"):
+        x = np.load(te.DATA / f"exudyn_{did}.npz")["design"]
+        t, dt, n_pre = check_time_grid(np.linspace(0.0, 0.24 * revs, 60 * revs + 1))
+        grid = internal_grid(dt, n_pre, t.size, 2.5e-4)
+        geo = resolve(FB, np.asarray(x, float)[None], {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0})
+        diag = {}
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(_loop_iteration, "PASS_TOLERANCE", 1e-10)
+            _coupled_model.simulate_chunk_coupled(FB, geo, grid, te.OMEGA, 0.0, te.N_EL, "elastic", "quasi-static",
+                                                  True, True, diag)
+        power = te.OMEGA * crank_torque(FB, diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"])[:, 0]
+        kinetic, strain = te.field_energy(FB, diag)
+        cells = []
+        for r in range(1, revs + 1):
+            n = min(int(round(r * period / grid.h)), power.size - 1) // 2 * 2 + 1  # Simpson's end: odd length
+            cells.append(end_imbalance(grid.h, power[:n], kinetic[:n], strain[:n])[1])
+        print(f"| {did} | " + ", ".join(f"{c:+.2e}" for c in cells) + " |", flush=True)
+    print()
+
+
+def mesh_table():
+    print("| elements per link | imbalance / range of T (FB4, 0.25 ms) |")
+    print("|---|---|")
+    plain = te.N_EL
+    try:
+        for n_el in (2, 3, 4, 8):
+            te.N_EL = n_el  # the run's mesh and the energies' quadrature together
+            grid, _, power, kinetic, strain = run(2.5e-4)
+            print(f"| {n_el} | {end_imbalance(grid.h, power, kinetic, strain)[1]:+.2e} |", flush=True)
+    finally:
+        te.N_EL = plain
+    print()
+
+
+def power_fit_table():
+    """The coupler's geometric-stiffness energy and parametric powers against the running
+    imbalance: least-squares factor c of each running integral W(t) on I(t) and R^2."""
+    grid, diag, power, kinetic, strain = run(1.25e-4)
+    h = grid.h
+    imbalance = running(h, power, kinetic, strain) * np.ptp(kinetic)  # J
+    m, q, qd = diag["model"], diag["q"], diag["qd"]
+    lk = m.data["coupler"]
+    length, mass = lk["L"][0], lk["rho_a"][0] * lk["L"][0]
+    om, al = m.k["links"]["coupler"]["w"][INNER, 0], m.k["links"]["coupler"]["al"][INNER, 0]
+    nn = diag["axial"][0][INNER][:, :, 0]
+    nnd = np.gradient(nn, h, axis=0)
+    qb, qdb = q[:, : m.mb, 0], qd[:, : m.mb, 0]
+    g = m.bb.geometric
+
+    def form(a, b):
+        return [np.einsum("ta,ab,tb->t", a, g[k], b) for k in range(3)]
+
+    energy = sum(nn[:, k] * f for k, f in enumerate(form(qb, qb))) / (2 * length)
+    n_end = (power.size - 1) // 2 * 2
+    print(f"FB4, 0.125 ms: imbalance {imbalance[n_end]:+.2e} J; the coupler's geometric stiffness energy "
+          f"changes by {energy[n_end] - energy[0]:+.2e} J")
+    powers = {"n_k' q G_k q / 2L": sum(nnd[:, k] * f for k, f in enumerate(form(qb, qb))) / (2 * length),
+              "n_k q G_k q' / L": sum(nn[:, k] * f for k, f in enumerate(form(qb, qdb))) / length,
+              "rho A L om al |q|^2": mass * om * al * (qb**2).sum(1),
+              "rho A L om^2 q . q'": mass * om**2 * (qb * qdb).sum(1)}
+    print("| coupler's power | its work over the run (J) | c | R^2 |")
+    print("|---|---|---|---|")
+    for name, p in powers.items():
+        w = np.concatenate([[0.0], np.cumsum(0.5 * h * (p[1:] + p[:-1]))])
+        c = (w @ imbalance) / (w @ w)
+        res = imbalance - c * w
+        print(f"| {name} | {w[-1]:+.2e} | {c:+.3f} | {1 - (res @ res) / (imbalance @ imbalance):.2f} |")
+    print()
+
+
+def main():
+    where_table()
+    link_table()
+    modulus_table()
+    revolutions_table()
+    mesh_table()
+    order_table()
+    power_fit_table()
+
+
+if __name__ == "__main__":
+    main()
