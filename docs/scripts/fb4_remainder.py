@@ -20,6 +20,8 @@ tests/mechanics/linkage/test_crank_torque_energy.py computes them), over the ran
 * FB4 at 2, 3, 4 and 8 elements per link (0.25 ms);
 * the kinetic energy split by order in the elastic field (rigid-body and joints R, first-order
   field 1, the foreshortening u2 of second order 2): the change over the run of each product;
+* the linearised loop's second-order term (the chords' length error) and its work, with the
+  transmission angle;
 * the coupler's geometric stiffness energy and parametric powers against the running imbalance.
 """
 
@@ -152,14 +154,15 @@ def link_table():
 
 
 def modulus_table():
-    print("| E (both links) | coupler f_1 / f_crank | coupler mode-1 energy gained (J) | imbalance (J) | "
-          "imbalance / range of T |")
-    print("|---|---|---|---|---|")
+    print("| E (both links) | coupler f_1 / f_crank | coupler q_1(0) (m) | coupler mode-1 energy gained (J) | "
+          "imbalance (J) | imbalance / range of T |")
+    print("|---|---|---|---|---|---|")
     for f in (0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.5, 2.0, 4.0):
         grid, diag, power, kinetic, strain = run(2.5e-4, {nm: f for nm in FB.flexible_links})
         j, rel, n = end_imbalance(grid.h, power, kinetic, strain)
         e1, om = mode1_energy(diag, "coupler")
-        print(f"| x {f:g} | {om / te.OMEGA:.3f} | {e1[n] - e1[0]:+.2e} | {j:+.2e} | {rel:+.2e} |", flush=True)
+        print(f"| x {f:g} | {om / te.OMEGA:.3f} | {abs(diag['q'][0, 0, 0]):.3e} | {e1[n] - e1[0]:+.2e} | {j:+.2e} | "
+              f"{rel:+.2e} |", flush=True)
     print()
 
 
@@ -257,6 +260,39 @@ def power_fit_table():
     print()
 
 
+def loop_table():
+    """The linearised loop's second-order term: the chord's length |L e + dd| - L - e . dd
+    (about (n . dd)^2 / (2 L)) that the model's e . dd = delta - S(1) / (2 L) leaves out, the
+    work the link's end tension does on it, and the transmission angle over the cycle."""
+    grid, diag, power, kinetic, strain = run(2.5e-4)
+    j_imb, _, n = end_imbalance(grid.h, power, kinetic, strain)
+    m = diag["model"]
+    d = m.joint(diag["q"], diag["qd"], diag["qdd"], diag["axial"])[0][INNER]
+    disp = {name: np.zeros((d.shape[0], 2)) for name in FB.joints}
+    for i, name in enumerate(m.joints):
+        disp[name] = d[:, 0, i, :]
+    print(f"FB4, 0.25 ms: imbalance {j_imb:+.2e} J")
+    print("| link | largest n . dd (m) | largest length error (m) | work of the end tension on it (J) |")
+    print("|---|---|---|---|")
+    dirs = {}
+    for j, nm in enumerate(FB.flexible_links):
+        lk = m.data[nm]
+        length, c, s = lk["L"][0], lk["c"][INNER, 0], lk["s"][INNER, 0]
+        dirs[nm] = (c, s)
+        dd = disp[lk["end"]] - disp[lk["start"]]
+        de, dn = dd[:, 0] * c + dd[:, 1] * s, -dd[:, 0] * s + dd[:, 1] * c
+        err = np.sqrt((length + de) ** 2 + dn**2) - length - de
+        tension = diag["axial"][j][INNER, :, 0].sum(axis=1)  # N at the end joint, x_hat = 1
+        work = np.sum(0.5 * (tension[1:] + tension[:-1]) * np.diff(err))
+        print(f"| {nm} | {np.abs(dn).max():.1e} | {np.abs(err).max():.1e} | {work:+.2e} |")
+    (c1, s1), (c2, s2) = dirs["coupler"], dirs["follower"]
+    mu = np.degrees(np.arccos(np.abs(c1 * c2 + s1 * s2)))
+    theta = np.degrees(te.OMEGA * grid.h * np.arange(mu.size)) % 360
+    print(f"transmission angle: {mu.min():.1f} deg at theta_2 = {theta[np.argmin(mu)]:.0f} deg, "
+          f"{mu[(theta >= 315)].min():.1f}-{mu[(theta >= 315)].max():.1f} deg at 315-360 deg")
+    print()
+
+
 def main():
     where_table()
     link_table()
@@ -264,6 +300,7 @@ def main():
     revolutions_table()
     mesh_table()
     order_table()
+    loop_table()
     power_fit_table()
 
 
