@@ -22,6 +22,8 @@ tests/mechanics/linkage/test_crank_torque_energy.py computes them), over the ran
   field 1, the foreshortening u2 of second order 2): the change over the run of each product;
 * the linearised loop's second-order term (the chords' length error) and its work, with the
   transmission angle;
+* the joints' elastic speed and its kinetic energy at E x 1 and x 2 (the one quantity found that
+  scales as the imbalance does);
 * the coupler's geometric stiffness energy and parametric powers against the running imbalance.
 """
 
@@ -293,6 +295,32 @@ def loop_table():
     print()
 
 
+def joints_table():
+    """The joints' elastic velocity (the chords' elongation and shortening) and the kinetic
+    energy of the links' chords moving with it alone, at E x 1 and x 2: how it scales."""
+    print("| E (both links) | imbalance (J) | largest joint elastic speed (m/s) | range of that kinetic energy, "
+          "coupler, follower (J) |")
+    print("|---|---|---|---|")
+    for f in (1.0, 2.0):
+        grid, diag, power, kinetic, strain = run(2.5e-4, {nm: f for nm in FB.flexible_links})
+        j_imb = end_imbalance(grid.h, power, kinetic, strain)[0]
+        m = diag["model"]
+        dd = m.joint(diag["q"], diag["qd"], diag["qdd"], diag["axial"])[1][INNER]
+        vel = {name: np.zeros((dd.shape[0], 2)) for name in FB.joints}
+        for i, name in enumerate(m.joints):
+            vel[name] = dd[:, 0, i, :]
+        spans, speed = [], 0.0
+        for nm in FB.flexible_links:
+            lk = m.data[nm]
+            vs, ve = vel[lk["start"]], vel[lk["end"]]
+            dv = ve - vs  # int_0^1 |vs + x dv|^2 dx = |vs|^2 + vs . dv + |dv|^2 / 3
+            energy = 0.5 * lk["rho_a"][0] * lk["L"][0] * ((vs**2).sum(1) + (vs * dv).sum(1) + (dv**2).sum(1) / 3)
+            spans.append(np.ptp(energy))
+            speed = max(speed, np.abs(np.r_[vs, ve]).max())
+        print(f"| x {f:g} | {j_imb:+.2e} | {speed:.1e} | {spans[0]:.2e}, {spans[1]:.2e} |", flush=True)
+    print()
+
+
 def main():
     where_table()
     link_table()
@@ -301,6 +329,7 @@ def main():
     mesh_table()
     order_table()
     loop_table()
+    joints_table()
     power_fit_table()
 
 
