@@ -147,11 +147,14 @@ def where_table():
 
 
 def link_table():
-    print("| link made rigid (E x 1e4) | imbalance / range of T (0.125 ms) |")
-    print("|---|---|")
+    print("| link made rigid (E x 1e4) | imbalance / range of T, 0.125 ms | 0.25 ms |")
+    print("|---|---|---|")
     for link in ("coupler", "follower"):
-        grid, _, power, kinetic, strain = run(1.25e-4, {link: 1e4})
-        print(f"| {link} | {end_imbalance(grid.h, power, kinetic, strain)[1]:+.2e} |", flush=True)
+        cells = []
+        for ms in (1.25e-4, 2.5e-4):
+            grid, _, power, kinetic, strain = run(ms, {link: 1e4})
+            cells.append(f"{end_imbalance(grid.h, power, kinetic, strain)[1]:+.2e}")
+        print(f"| {link} | " + " | ".join(cells) + " |", flush=True)
     print()
 
 

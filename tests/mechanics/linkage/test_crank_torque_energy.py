@@ -178,6 +178,6 @@ def test_fb4_balance_reaches_its_own_bound_and_what_is_left_is_the_couplers():
     imbalance, kinetic_range = balance(FOUR_BAR_LINKAGE, x, 2.5e-4)
     assert abs(imbalance) < FB4_BOUND * kinetic_range, imbalance / kinetic_range
     # the coupler nearly rigid (E x 1e4 on it alone): the rest closes to the 1e-6
-    # (measured 2.3e-7 at 0.25 ms, -8.6e-7 at 0.125 ms); with the follower rigid instead -2.0e-5
+    # (measured 2.3e-7 at 0.25 ms, -8.6e-7 at 0.125 ms); with the follower rigid instead -4.9e-6 (-2.0e-5)
     rigid, rigid_range = balance(FOUR_BAR_LINKAGE, x, 2.5e-4, link_e_factor={"coupler": 1e4})
     assert abs(rigid) < BOUND * rigid_range, rigid / rigid_range
