@@ -15,8 +15,10 @@ tests/mechanics/linkage/test_crank_torque_energy.py computes them), over the ran
 * the moduli of both links scaled (E x 0.9 - 4) with the coupler's first bending frequency over
   the crank's, the change of that mode's energy over the run, and the imbalance in J (does it
   follow a resonance or a power of the elastic field);
-* the imbalance after each of 8 revolutions (FB4, FB3, FB1; 0.25 ms): a leak per revolution or
-  a periodic error sampled at the run's end;
+* the imbalance after each of 8 revolutions (FB4, FB3, FB1; 0.25 ms), undamped and with modal
+  damping zeta = 0.02 and 0.1 (its dissipated work taken out of the torque's): a leak per
+  revolution or a periodic error sampled at the run's end, and one of the free vibration or of
+  the periodic forced response;
 * FB4 at 2, 3, 4 and 8 elements per link (0.25 ms);
 * the kinetic energy split by order in the elastic field (rigid-body and joints R, first-order
   field 1, the foreshortening u2 of second order 2): the change over the run of each product;
@@ -183,7 +185,7 @@ def order_table():
     print()
 
 
-def revolutions_table(revs=8):
+def revolutions_table(revs=8, zetas=(0.0,)):
     import pytest
 
     from flexmech_problems.mechanics import _loop_iteration
@@ -192,10 +194,11 @@ def revolutions_table(revs=8):
     from flexmech_problems.mechanics.linkage import _coupled_model
     from flexmech_problems.mechanics.linkage._kinematics import resolve
 
-    print(f"| design | imbalance / range of T after revolution 1 .. {revs} (0.25 ms) |")
-    print("|---|---|")
+    print(f"| design | zeta | imbalance / range of T after revolution 1 .. {revs} (0.25 ms) | largest change of U over "
+          "the last revolution / range of U | dissipated / range of T |")
+    print("|---|---|---|---|---|")
     period = 2 * np.pi / te.OMEGA
-    for did in ("FB4", "FB3", "FB1"):
+    for did, zeta in [(d, z) for d in ("FB4", "FB3", "FB1") for z in zetas]:
         x = np.load(te.DATA / f"exudyn_{did}.npz")["design"]
         t, dt, n_pre = check_time_grid(np.linspace(0.0, 0.24 * revs, 60 * revs + 1))
         grid = internal_grid(dt, n_pre, t.size, 2.5e-4)
@@ -203,15 +206,26 @@ def revolutions_table(revs=8):
         diag = {}
         with pytest.MonkeyPatch.context() as mp:
             mp.setattr(_loop_iteration, "PASS_TOLERANCE", 1e-10)
-            _coupled_model.simulate_chunk_coupled(FB, geo, grid, te.OMEGA, 0.0, te.N_EL, "elastic", "quasi-static",
+            _coupled_model.simulate_chunk_coupled(FB, geo, grid, te.OMEGA, zeta, te.N_EL, "elastic", "quasi-static",
                                                   True, True, diag)
-        power = te.OMEGA * crank_torque(FB, diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"])[:, 0]
+        m, qd = diag["model"], diag["qd"]
+        power = te.OMEGA * crank_torque(FB, m, diag["q"], qd, diag["qdd"], diag["axial"])[:, 0]
+        # the modal damping's power, 2 zeta omega_k rho A L qd_k^2 over every bending and axial mode
+        # (the modes are mass-normalised to rho A L), taken out of the torque's work
+        modes = np.concatenate(m.omegas_b + m.omegas_a, axis=0)[:, 0]
+        mass = np.concatenate([np.full(size, m.data[nm]["rho_a"][0] * m.data[nm]["L"][0])
+                               for size in (m.mb, m.ma) for nm in FB.flexible_links])
+        dissipation = (2 * zeta * modes * mass * qd[:, :, 0] ** 2).sum(axis=1)
         kinetic, strain = te.field_energy(FB, diag)
-        cells = []
+        cells, ends = [], []
         for r in range(1, revs + 1):
             n = min(int(round(r * period / grid.h)), power.size - 1) // 2 * 2 + 1  # Simpson's end: odd length
-            cells.append(end_imbalance(grid.h, power[:n], kinetic[:n], strain[:n])[1])
-        print(f"| {did} | " + ", ".join(f"{c:+.2e}" for c in cells) + " |", flush=True)
+            lost = end_imbalance(grid.h, dissipation[:n], 0 * kinetic[:n], 0 * strain[:n])[0]
+            cells.append(end_imbalance(grid.h, power[:n], kinetic[:n], strain[:n])[1] - lost / np.ptp(kinetic[:n]))
+            ends.append(n - 1)
+        last = max(abs(strain[ends[-1] - k] - strain[ends[-2] - k]) for k in range(0, ends[-1] - ends[-2], 8))
+        print(f"| {did} | {zeta:g} | " + ", ".join(f"{c:+.2e}" for c in cells) + f" | {last / np.ptp(strain):.1e} | "
+              f"{lost / np.ptp(kinetic[:n]):.2e} |", flush=True)
     print()
 
 
@@ -328,7 +342,7 @@ def main():
     where_table()
     link_table()
     modulus_table()
-    revolutions_table()
+    revolutions_table(zetas=(0.0, 0.02, 0.1))
     mesh_table()
     order_table()
     loop_table()
