@@ -26,7 +26,9 @@ tests/mechanics/linkage/test_crank_torque_energy.py computes them), over the ran
   transmission angle;
 * the joints' elastic speed and its kinetic energy at E x 1 and x 2 (the one quantity found that
   scales as the imbalance does);
-* the coupler's geometric stiffness energy and parametric powers against the running imbalance.
+* the coupler's geometric stiffness energy and parametric powers against the running imbalance;
+* in the damped periodic state, the leak per revolution of the reported and the exact pointwise
+  torque, and the work per revolution of the frame terms the modal equations drop.
 """
 
 from __future__ import annotations
@@ -338,6 +340,52 @@ def joints_table():
     print()
 
 
+def periodic_powers_table(revs=8, zeta=0.1):
+    """In the damped, periodic state (revolutions 3 .. 8): the leak per revolution of the reported
+    and of the exact pointwise torque (docs/scripts/crank_torque_remainder.py) and the work per
+    revolution of the frame terms the modal equations drop (its ``residual_powers``)."""
+    import pytest
+
+    sys.path.insert(0, str(ROOT / "docs" / "scripts"))
+    import crank_torque_remainder as remainder
+
+    from flexmech_problems.mechanics import _loop_iteration
+    from flexmech_problems.mechanics._checks import check_time_grid
+    from flexmech_problems.mechanics._grid import internal_grid
+    from flexmech_problems.mechanics.linkage import _coupled_model
+    from flexmech_problems.mechanics.linkage._kinematics import resolve
+
+    t, dt, n_pre = check_time_grid(np.linspace(0.0, 0.24 * revs, 60 * revs + 1))
+    grid = internal_grid(dt, n_pre, t.size, 2.5e-4)
+    geo = resolve(FB, X[None], {"rho": 2660.0, "E": 71e9, "h": 1.5, "a": 24.0})
+    diag = {}
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(_loop_iteration, "PASS_TOLERANCE", 1e-10)
+        _coupled_model.simulate_chunk_coupled(FB, geo, grid, te.OMEGA, zeta, te.N_EL, "elastic", "quasi-static",
+                                              True, True, diag)
+    h, m, qd = grid.h, diag["model"], diag["qd"]
+    period = 2 * np.pi / te.OMEGA / h
+    first, last = int(round(2 * period)), int(round(revs * period))
+
+    def per_revolution(v):
+        work = np.concatenate([[0.0], np.cumsum(0.5 * h * (v[1:] + v[:-1]))])
+        return (work[last] - work[first]) / (revs - 2)
+
+    modes = np.concatenate(m.omegas_b + m.omegas_a, axis=0)[:, 0]
+    mass = np.concatenate([np.full(size, m.data[nm]["rho_a"][0] * m.data[nm]["L"][0])
+                           for size in (m.mb, m.ma) for nm in FB.flexible_links])
+    lost = per_revolution((2 * zeta * modes * mass * qd[:, :, 0] ** 2).sum(axis=1))
+    kinetic, strain = te.field_energy(FB, diag)
+    gained = ((kinetic + strain)[last] - (kinetic + strain)[first]) / (revs - 2)
+    reported = te.OMEGA * crank_torque(FB, m, diag["q"], qd, diag["qdd"], diag["axial"])[:, 0]
+    exact = te.OMEGA * remainder.exact_torque(FB, diag)
+    print(f"FB4, zeta = {zeta:g}, revolutions 3-{revs}, per revolution (J): dissipated {lost:.3e}; leak of the "
+          f"reported torque {per_revolution(reported) - lost - gained:+.2e}, of the exact pointwise torque "
+          f"{per_revolution(exact) - lost - gained:+.2e}; the dropped frame terms' work "
+          + ", ".join(f"{per_revolution(v):+.1e}" for v in remainder.residual_powers(FB, diag)))
+    print()
+
+
 def main():
     where_table()
     link_table()
@@ -348,6 +396,7 @@ def main():
     loop_table()
     joints_table()
     power_fit_table()
+    periodic_powers_table()
 
 
 if __name__ == "__main__":
