@@ -26,7 +26,7 @@ It prints
 * the whole-mechanism balance of all six designs (undamped, 2 revolutions, 0.25 ms, as the
   tests) and FB4's periodic leak with ``dN``'s geometric stiffness added to the fixed point as a
   modal load from the previous pass's state (``consistent_axial``): the experiment that shows
-  it is the term.
+  it is the term; FB4's again at 0.125 ms.
 """
 
 from __future__ import annotations
@@ -113,9 +113,9 @@ def consistent_axial(*args):
     return m
 
 
-def run(linkage, x, zeta, revs, e_factor=1.0):
+def run(linkage, x, zeta, revs, e_factor=1.0, step=2.5e-4):
     t, dt, n_pre = check_time_grid(np.linspace(0.0, 0.24 * revs, 60 * revs + 1))
-    grid = internal_grid(dt, n_pre, t.size, 2.5e-4)
+    grid = internal_grid(dt, n_pre, t.size, step)
     geo = resolve(linkage, np.asarray(x, float)[None], {"rho": 2660.0, "E": 71e9 * e_factor, "h": 1.5, "a": 24.0})
     diag = {}
     with pytest.MonkeyPatch.context() as mp:
@@ -241,14 +241,15 @@ def axial_table(p):
     print()
 
 
-def consistent_table():
+def consistent_table(step=2.5e-4, designs=None):
+    print(f"max_step {step * 1e3:g} ms")
     print("| design | dN in the geometric stiffness | reported torque / range of T | exact pointwise torque / range of T |")
     print("|---|---|---|---|")
-    for did, linkage in [(f"FB{i}", FOUR_BAR_LINKAGE) for i in range(1, 5)] + [("SB1", SIX_BAR), ("SB2", SIX_BAR)]:
+    for did, linkage in designs or [(f"FB{i}", FOUR_BAR_LINKAGE) for i in range(1, 5)] + [("SB1", SIX_BAR), ("SB2", SIX_BAR)]:
         for on in (False, True):
             CONSISTENT[0] = on
             try:
-                grid, diag = run(linkage, np.load(te.DATA / f"exudyn_{did}.npz")["design"], 0.0, 2)
+                grid, diag = run(linkage, np.load(te.DATA / f"exudyn_{did}.npz")["design"], 0.0, 2, step=step)
             finally:
                 CONSISTENT[0] = False
             kinetic, strain = te.field_energy(linkage, diag)
@@ -259,6 +260,8 @@ def consistent_table():
                 work, n = remainder.simpson(grid.h, te.OMEGA * torque)
                 cells.append((work - (kinetic[n] + strain[n] - kinetic[0] - strain[0])) / np.ptp(kinetic))
             print(f"| {did} | {'yes' if on else 'no'} | {cells[0]:+.2e} | {cells[1]:+.2e} |", flush=True)
+    if designs:
+        return
     CONSISTENT[0] = True
     try:
         p = Periodic(FOUR_BAR_LINKAGE, "FB4")
@@ -275,6 +278,7 @@ def main():
     axial_table(p)
     scaling_table()
     consistent_table()
+    consistent_table(1.25e-4, [("FB4", FOUR_BAR_LINKAGE)])
 
 
 if __name__ == "__main__":
