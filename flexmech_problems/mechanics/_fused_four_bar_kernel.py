@@ -12,6 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from ._fused_coupled import propagate_coupled_links as _propagate_coupled_links
+from ._fused_coupled_unrolled import MB as _UNROLLED_MB
+from ._fused_coupled_unrolled import NAX as _UNROLLED_NAX
+from ._fused_coupled_unrolled import propagate_coupled_links_10 as _propagate_coupled_links_10
 from ._fused_slider_crank import _solve
 from ._link import DIVERGENCE_SCALE
 
@@ -203,6 +206,10 @@ def _step_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm,
              r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):  # pragma: no mutate block (numba)
     # the coupled model through _fused_coupled.propagate_coupled_links (one function, no calls in
     # the step; the same bits as _propagate's coupled route, which the tests compare it with)
+    if has_c and gm.shape[1] == _UNROLLED_MB and q0.shape[0] == 2 * _UNROLLED_MB + _UNROLLED_NAX:
+        # the default 2 elements: the same step unrolled into scalar locals (same bits)
+        return _propagate_coupled_links_10(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo,
+                                           gm.shape[1], q0, qd0, h, r, start, n_t, bl1, racc, qs, keep_r)
     if has_c:
         return _propagate_coupled_links(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo,
                                         gm.shape[1], q0, qd0, h, r, start, n_t, bl1, racc, qs, keep_r)

@@ -27,6 +27,9 @@ import numpy as np
 from . import beam
 from ._link import DIVERGENCE_SCALE, _D0, too_deformed
 from ._fused_coupled import propagate_coupled as _propagate_coupled
+from ._fused_coupled_unrolled import MA as _UNROLLED_MA
+from ._fused_coupled_unrolled import MB as _UNROLLED_MB
+from ._fused_coupled_unrolled import propagate_coupled_6 as _propagate_coupled_6
 from ._options import ModelOptions
 from .modal import interval_weights
 from .sections import rod_section
@@ -422,7 +425,11 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                 for jj in range(ncol):
                     if not (np.isfinite(pc[k, jj]) and np.isfinite(dpc[k, jj])):
                         flat = False
-            if flat:
+            if flat and mb == _UNROLLED_MB and ma == _UNROLLED_MA:
+                # the default 2 elements: the same step unrolled into scalar locals (same bits)
+                peak = _propagate_coupled_6(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, mb,
+                                            q0, qd0, h, r, start, n_t, elastic, qs, qds, qdds)
+            elif flat:
                 peak = _propagate_coupled(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, mb,
                                           q0, qd0, h, r, start, n_t, elastic, qs, qds, qdds)
             else:
