@@ -120,7 +120,8 @@ def test_a_regrouped_sum_is_caught():
 
 
 def test_the_generated_module_is_up_to_date():
-    spec = importlib.util.spec_from_file_location("gen_unrolled_coupled", ROOT / "docs" / "scripts" / "gen_unrolled_coupled.py")
+    script = ROOT / "docs" / "scripts" / "gen_unrolled_coupled.py"
+    spec = importlib.util.spec_from_file_location("gen_unrolled_coupled", script)
     gen = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(gen)
     assert MODULE.read_text() == gen.text()
