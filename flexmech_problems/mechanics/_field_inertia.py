@@ -35,6 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._coupled import chord_shortening
+from ._field_lever import exact_moment, lever_tables
 from ._link import combine
 
 __all__ = ["field_inertia", "moved_chord", "link_loads"]
@@ -49,7 +50,7 @@ def _foreshortening(bb, qb, qdb, qddb, length):
     return [chord_shortening(form, qb, qdb, qddb, length) for form in (g1 - 0.5 * g0, 0.5 * g2 - g0 / 6.0)]
 
 
-def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab):
+def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab, with_terms=False):
     """What the elastic field's inertia adds to a link's joint forces beyond ``w'' n``.
 
     Parameters
@@ -72,7 +73,9 @@ def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab):
     moment, fn, fe : ndarray (n_t, N)
         ``moment``: the added moment about the start pin divided by ``L`` (N), to add to
         ``end_normal_force``; ``fn``, ``fe``: the added resultant along ``n`` and ``e`` (N).
-        The moved chord's arm of the rigid-body inertia is :func:`moved_chord`'s.
+        The moved chord's arm of the rigid-body inertia is :func:`moved_chord`'s. With
+        ``with_terms`` also the integrals ``(w0, w1, wd1, a0, a1, an1, add1)`` that
+        ``_field_lever.exact_moment`` takes.
     """
     qb, qdb, qddb = bending
     qa, qda, qdda = axial
@@ -97,6 +100,9 @@ def field_inertia(mass, length, omega, alpha, acc, bending, axial, bb, ab):
         ww, wwd = ww + qb[:, i] * qb[:, i], wwd + qb[:, i] * qdb[:, i]
     lever = acc["a0"] * w0 + acc["a1"] * w1 - 2.0 * omega * wwd - alpha * ww
     moment = mass * (an1 - lever / length)
+    if with_terms:
+        add1 = combine(ab.load[1], qdda) + u1dd
+        return moment, mass * an0, mass * ae0, (w0, w1, wd1, a0, a1, an1, add1)
     return moment, mass * an0, mass * ae0
 
 
@@ -117,7 +123,8 @@ def moved_chord(mass, length, c, s, acc, rel, moment):
     return cx / moved, cy / moved, (length * moment + arm) / moved
 
 
-def link_loads(mass, length, c, s, omega, alpha, acc, rigid, bending, axial, rel, bb, ab, consistent=True):
+def link_loads(mass, length, c, s, omega, alpha, acc, rigid, bending, axial, rel, bb, ab, consistent=True,
+               exact=False):
     """A link's inertia as ``pin_forces`` takes it: ``(c', s', moment, (rx, ry))``.
 
     ``acc`` the chord's acceleration coefficients ``t0, t1, a0, a1`` (rigid body and joints'
@@ -127,7 +134,9 @@ def link_loads(mass, length, c, s, omega, alpha, acc, rigid, bending, axial, rel
     (N) and ``c', s'`` the chord's direction: with ``consistent`` the moved chord's and every
     term of :func:`field_inertia`; without, the rigid chord and the model's own terms (rigid
     body, joints' motion, ``w'' n``), as the fixed point assembles them. ``rigid`` holds the
-    rigid link's ``a0, a1`` (the lever's, :func:`field_inertia`).
+    rigid link's ``a0, a1`` (the lever's, :func:`field_inertia`). ``exact`` (with
+    ``consistent``) adds what the exact pointwise moment adds (``_field_lever``), the torque
+    consistent with the geometric stiffness of the field's own axial inertia (``_field_axial``).
     """
     moment = mass * (0.5 * acc["t0"] + acc["t1"] / 3.0)
     fn = mass * (acc["t0"] + 0.5 * acc["t1"])
@@ -135,7 +144,13 @@ def link_loads(mass, length, c, s, omega, alpha, acc, rigid, bending, axial, rel
     if bending is not None:
         moment = moment + mass * combine(bb.load[1], bending[2])
         fn = fn + mass * combine(bb.load[0], bending[2])
-        if consistent:
+        if consistent and exact:
+            dm, dfn, dfe, terms = field_inertia(mass, length, omega, alpha, rigid, bending, axial, bb, ab, True)
+            n_el = bb.shapes.shape[0] // 2 - 1
+            dm = dm + mass * exact_moment(lever_tables(n_el), length, omega, alpha, acc, rigid, bending, axial, rel,
+                                          terms, bb, ab) / length
+            moment, fn, fe = moment + dm, fn + dfn, fe + dfe
+        elif consistent:
             dm, dfn, dfe = field_inertia(mass, length, omega, alpha, rigid, bending, axial, bb, ab)
             moment, fn, fe = moment + dm, fn + dfn, fe + dfe
     resultant = (fe * c - fn * s, fe * s + fn * c)

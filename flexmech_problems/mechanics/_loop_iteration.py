@@ -12,7 +12,7 @@ that every mechanism runs the same iteration. A loop model is a namespace with
 * ``omegas_b`` (per link (mb, N), rad/s), ``bb`` (the bending basis), ``scale`` (N,) m (the
   divergence bound), ``loop`` (the ``LoopLink`` list), ``n_joints``;
 * ``p_of(axial)``: the coefficients ``N / (rho A L^2)`` per link;
-* ``assemble(extra, qdd)``: load and axial forces for the chords' extra accelerations (per loop
+* ``assemble(extra, qdd, state)``: load and axial forces for the chords' extra accelerations (per loop
   link, from ``chord_acceleration``) and the last pass's elastic accelerations (or None);
 * ``solve(load, ps, unstable)``: one exact propagation, ``(q, qd, qdd)`` (n_out, m, N);
 * ``joint(q, qd, qdd, axial)``: the joints' motion ``(d, dd, ddd)`` (n_nodes, N, n_joints, 2);
@@ -38,6 +38,9 @@ __all__ = ["iterate_loop", "PASS_TOLERANCE", "MAX_PASSES", "RELAX_LIMIT"]
 PASS_TOLERANCE = 1e-4
 #: bound on the Aitken relaxation factor of a pass (a secant step, 1 for plain substitution)
 RELAX_LIMIT = 4.0
+#: whether a pass adds the geometric stiffness of the bending field's own axial inertia
+#: (``_field_axial``) from the previous pass's state, so that the fixed point holds it
+FIELD_AXIAL_INERTIA = True
 #: propagations at most; a design still changing after them is masked as not converged
 MAX_PASSES = 20
 
@@ -128,7 +131,10 @@ def iterate_loop(build, n, n_nodes, geometric_stiffness):
             sub, sub_rows = build(go), go
         x_next = x_in[:, act][:, keep] + relax[go][None, :, None, None] * residual[:, keep]
         extra = [chord_acceleration(lk, x_next) for lk in sub.loop]
-        load, axial_new = sub.assemble(extra, qdd_fb[..., keep] if geometric_stiffness else None)
+        state = None
+        if geometric_stiffness and FIELD_AXIAL_INERTIA:
+            state = tuple(np.where(unstable[act], 0.0, v)[..., keep] for v in (q_a, qd_a))
+        load, axial_new = sub.assemble(extra, qdd_fb[..., keep] if geometric_stiffness else None, state)
         ps = sub.p_of(axial_new)
         new = sub.solve(load, ps, unstable[go])
         if geometric_stiffness:

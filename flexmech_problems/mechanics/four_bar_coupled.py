@@ -24,7 +24,9 @@ from ._four_bar_outputs import shared_outputs
 from . import beam
 from ._coupled import (LoopLink, chord_acceleration, chord_shortening, compliance_rates, compliance_time_scale,
                        joint_motion)
+from ._field_axial import field_axial_load, field_axial_tensor
 from ._field_inertia import link_loads
+from . import _loop_iteration
 from ._loop_iteration import MAX_PASSES, PASS_TOLERANCE, RELAX_LIMIT, iterate_loop  # the constants re-exported
 from ._link import (
     DIVERGENCE_SCALE,
@@ -78,6 +80,7 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
     sin43 = s4 * c3 - c4 * s3
     geo = bb.geometric if geometric_stiffness else None
     scale = DIVERGENCE_SCALE * np.minimum(l3, l4)
+    axial_tensor = field_axial_tensor(n_el)
 
     def end_forces(m_end):
         """Axial components (along each link) of the joint force at C from the normal end forces
@@ -91,15 +94,22 @@ def _loop_model(x, props, grid, omega, zeta, n_el, initial_state_kind, geometric
         return [extrapolated_to_all_nodes(rho_a[j] * lengths[j] * combine(bb.load[1], qdd[:, j * mb : (j + 1) * mb]))
                 for j in range(2)]
 
-    def assemble(extra, qdd):
+    def assemble(extra, qdd, state=None):
         """Loads, axial forces and coupling for chord accelerations ``extra`` and the previous
-        pass's elastic accelerations ``qdd`` (None in the first pass)."""
+        pass's elastic accelerations ``qdd`` (None in the first pass); ``state`` (the previous
+        pass's ``q, qd``, or None) adds the geometric stiffness of the field's own axial inertia
+        (``_field_axial``)."""
         acc = [{key: rigid[j][key] + extra[j][key] for key in rigid[j]} for j in range(2)]
         m_end = [end_normal_force(rho_a[j] * lengths[j], acc[j]["t0"], acc[j]["t1"]) for j in range(2)]
         if qdd is not None:  # the links' elastic transverse inertia adds to the joint force at C
             m_end = [m + r for m, r in zip(m_end, elastic_moments(qdd))]
         f_end = end_forces(m_end)
         loads_b = [-(acc[j]["t0"][:, None] * col(bb.load[0]) + acc[j]["t1"][:, None] * col(bb.load[1])) for j in range(2)]
+        if state is not None:
+            for j, (w, al) in enumerate(((k["w3"], k["al3"]), (k["w4"], k["al4"]))):
+                sl = slice(j * mb, (j + 1) * mb)
+                loads_b[j] = loads_b[j] + extrapolated_to_all_nodes(field_axial_load(
+                    axial_tensor, state[0][:, sl], state[1][:, sl], w[1:-1], al[1:-1], lengths[j]))
         loads_a = [-(acc[j]["a0"][:, None] * col(ab.load[0]) + acc[j]["a1"][:, None] * col(ab.load[1])) for j in range(2)]
         axial = [axial_force_coefficients(rho_a[j] * lengths[j], acc[j]["a0"], acc[j]["a1"], f_end[j]) for j in range(2)]
         return np.concatenate(loads_b + loads_a, axis=1), axial
@@ -251,7 +261,7 @@ def crank_torque(m0, q, qd, qdd, axial, joints=None):
         loads.append(link_loads(m0.rho_a[j] * m0.lengths[j], m0.lengths[j], c, s, w[inner], al[inner], acc,
                                 {key: rigid[key][inner] for key in ("a0", "a1")}, (q[:, sb], qd[:, sb], qdd[:, sb]),
                                 (q[:, sa], qd[:, sa], qdd[:, sa]), (dcx * c + dcy * s, -dcx * s + dcy * c), m0.bb,
-                                m0.ab))
+                                m0.ab, exact=_loop_iteration.FIELD_AXIAL_INERTIA))
     (c3, s3, m3, (r3x, r3y)), (c4, s4, m4, _) = loads
     sin43 = s4 * c3 - c4 * s3
     fcx = (m3 * c4 + m4 * c3) / sin43  # the joint force at C on the coupler (end_forces on the moved chords)

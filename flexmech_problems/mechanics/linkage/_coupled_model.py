@@ -38,6 +38,7 @@ from .._link import (
     rate,
     without,
 )
+from .._field_axial import field_axial_load, field_axial_tensor
 from .._loop_iteration import iterate_loop
 from ..modal import propagate_fast
 from ..sections import rod_section
@@ -101,10 +102,13 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
     geo_g = bb.geometric if geometric_stiffness else None
     scale = DIVERGENCE_SCALE * np.min([data[nm]["L"] for nm in flex], axis=0)
     zero = np.zeros_like(k["links"][linkage.dyad_links[0]]["c"])
+    axial_tensor = field_axial_tensor(n_el)
 
-    def assemble(extra, qdd):
+    def assemble(extra, qdd, state=None):
         """Loads and axial forces of the flexible links for the chords' extra accelerations
-        ``extra`` (per dyad link) and the last pass's elastic accelerations ``qdd`` (or None)."""
+        ``extra`` (per dyad link) and the last pass's elastic accelerations ``qdd`` (or None);
+        ``state`` (the last pass's ``q, qd``, or None) adds the geometric stiffness of the
+        field's own axial inertia (``_field_axial``)."""
         acc, moments, resultants = {}, {}, {}
         for j, nm in enumerate(linkage.dyad_links):
             lk = data[nm]
@@ -128,6 +132,11 @@ def _loop_model(linkage, geo, grid, omega, zeta, n_el, initial_state_kind, geome
             a, lk = acc[nm], data[nm]
             loads_b.append(-(a["t0"][:, None] * col(bb.load[0]) + a["t1"][:, None] * col(bb.load[1])))
             loads_a.append(-(a["a0"][:, None] * col(ab.load[0]) + a["a1"][:, None] * col(ab.load[1])))
+            if state is not None:
+                j, kl = flex.index(nm), k["links"][nm]
+                sl = slice(j * mb, (j + 1) * mb)
+                loads_b[-1] = loads_b[-1] + extrapolated_to_all_nodes(field_axial_load(
+                    axial_tensor, state[0][:, sl], state[1][:, sl], kl["w"][1:-1], kl["al"][1:-1], lk["L"]))
             axial.append(axial_force_coefficients(lk["rho_a"] * lk["L"], a["a0"], a["a1"], f_end[nm]))
         return np.concatenate(loads_b + loads_a, axis=1), axial
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _loop_iteration
 from .._coupled import chord_acceleration
 from .._field_inertia import link_loads
 from ._dynamics import pin_forces
@@ -55,7 +56,8 @@ def crank_torque(linkage, model, q, qd, qdd, axial, consistent=True, joints=None
             bending, axial_state = (q[:, sb], qd[:, sb], qdd[:, sb]), (q[:, sa], qd[:, sa], qdd[:, sa])
         c, s, moments[nm], resultants[nm] = link_loads(
             lk["rho_a"] * lk["L"], lk["L"], c, s, kl["w"][inner], kl["al"][inner], acc,
-            {key: lk["rigid"][key][inner] for key in ("a0", "a1")}, bending, axial_state, rel, bb, ab, consistent)
+            {key: lk["rigid"][key][inner] for key in ("a0", "a1")}, bending, axial_state, rel, bb, ab, consistent,
+            _loop_iteration.FIELD_AXIAL_INERTIA)
         chords[nm] = {"c": c, "s": s}
     loads = {}
     pin_forces(linkage, {"links": chords, "sliders": {}}, moments, resultants, {}, loads)

@@ -9,10 +9,10 @@ Gauss quadrature (8 points per element) from the field's velocity written out po
 link's second-order axial shift relative to its chord, the bending field and the frame's
 rotation of the elastic field), where the torque takes modal integrals of the accelerations.
 
-FB4 is asserted to the bound it reaches, 5e-6 of T's range, not the issue's 1e-6: what is left
-there is a leak per revolution in its coupler of high order in the elastic field (it falls as
-E^-4.3), not a resonance, whose term was not identified (docs/validation.md, section 6, "FB4's
-remainder"); with its coupler rigid FB4 closes to 1e-6.
+The model holds the geometric stiffness of the bending field's own axial inertia
+(``mechanics._field_axial``) and reports the exact pointwise torque (``mechanics._field_lever``);
+without the former the balance of that torque misses by 7-9e-6 of T's range (FB3, FB4), which
+a test below checks (docs/validation.md, section 6, "FB4's remainder named").
 """
 
 from __future__ import annotations
@@ -106,9 +106,10 @@ def field_energy(linkage, diag):
     return kinetic, strain
 
 
-def simulate(linkage, x, max_step, e_factor=1.0, link_e_factor=None):
+def simulate(linkage, x, max_step, e_factor=1.0, link_e_factor=None, field_axial=True):
     """(grid, diagnostics) of one undamped coupled run, the fixed point to rounding; E (Pa) is
-    71 GPa x ``e_factor``, and x ``link_e_factor[name]`` more on the links it names."""
+    71 GPa x ``e_factor``, and x ``link_e_factor[name]`` more on the links it names;
+    ``field_axial=False`` leaves the field's own axial inertia out of the geometric stiffness."""
     t, dt, n_pre = check_time_grid(default_time_grid())
     grid = internal_grid(dt, n_pre, t.size, max_step)
     geo = resolve(linkage, np.asarray(x, float)[None], {"rho": 2660.0, "E": 71e9 * e_factor, "h": 1.5, "a": 24.0})
@@ -117,13 +118,16 @@ def simulate(linkage, x, max_step, e_factor=1.0, link_e_factor=None):
     diag = {}
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(_loop_iteration, "PASS_TOLERANCE", 1e-10)  # the fixed point to rounding
+        mp.setattr(_loop_iteration, "FIELD_AXIAL_INERTIA", field_axial)
         simulate_chunk_coupled(linkage, geo, grid, OMEGA, 0.0, N_EL, "elastic", "quasi-static", True, True, diag)
     return grid, diag
 
 
-def balance(linkage, x, max_step, e_factor=1.0, consistent=True, link_e_factor=None):
-    """(work of the crank torque - change of T + U, range of T) in J, for one undamped design."""
-    grid, diag = simulate(linkage, x, max_step, e_factor, link_e_factor)
+def balance(linkage, x, max_step, e_factor=1.0, consistent=True, link_e_factor=None, field_axial=True):
+    """(work of the crank torque - change of T + U, range of T) in J, for one undamped design;
+    ``field_axial=False``: of the model's torque on a run without the field's axial inertia in
+    the geometric stiffness."""
+    grid, diag = simulate(linkage, x, max_step, e_factor, link_e_factor, field_axial)
     power = OMEGA * crank_torque(linkage, diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"],
                                  consistent=consistent)[:, 0]
     n = (power.size - 1) // 2 * 2
@@ -133,13 +137,12 @@ def balance(linkage, x, max_step, e_factor=1.0, consistent=True, link_e_factor=N
     return work - (energy[n] - energy[0]), np.ptp(kinetic)
 
 
-CASES = {"FB1": FOUR_BAR_LINKAGE, "FB3": FOUR_BAR_LINKAGE, "SB1": SIX_BAR, "SB2": SIX_BAR}
-# measured (docs/validation.md, section 6, the whole run; `python docs/scripts/mechanism_energy.py
-# --reported`): the imbalance over the range of T with the reported torque, at 0.125 ms (0.25 ms)
-# FB1 3.9e-7 (3.9e-7), FB3 -9.4e-7 (-9.6e-7), SB1 3.3e-7 (3.0e-7), SB2 9.85e-7 (9.86e-7): the
-# model's, not the time step's (62.5 us: 3.9e-7, -9.4e-7, 3.3e-7, 9.8e-7; SB2 is within 1.5 % of
-# the bound); with the fixed point's own joint forces 5.9e-3, 1.6e-2, 5.0e-4, 3.2e-3. FB4 misses
-# the issue's 1e-6 (-4.62e-6) and has a test of its own, below
+CASES = {"FB1": FOUR_BAR_LINKAGE, "FB2": FOUR_BAR_LINKAGE, "FB3": FOUR_BAR_LINKAGE, "FB4": FOUR_BAR_LINKAGE,
+         "SB1": SIX_BAR, "SB2": SIX_BAR}
+# measured (docs/validation.md, section 6; `python docs/scripts/mechanism_energy.py --reported`):
+# the imbalance over the range of T at 0.125 ms FB1 2.5e-8, FB2 1.7e-8, FB3 8.0e-8, FB4 -1.9e-8,
+# SB1 -2.5e-7, SB2 -2.0e-7 (0.0625 ms: 2.6e-8, 1.7e-8, 8.4e-8, -2.2e-8, -2.5e-7, -2.1e-7: the
+# model's, not the step's); the fixed point's own joint forces 5.0e-4 to 1.6e-2
 STEP = 1.25e-4
 BOUND = 1e-6
 
@@ -164,20 +167,10 @@ def test_whole_mechanism_energy_balance_closes_in_the_rigid_limit():
         assert abs(imbalance) < 1e-8 * kinetic_range, (did, imbalance / kinetic_range)
 
 
-# FB4: NOT the issue's 1e-6 but the bound FB4 reaches (docs/validation.md, section 6, "FB4's
-# remainder"; docs/scripts/fb4_remainder.py). Measured -4.62e-6 of T's range at 0.25, 0.125 and
-# 0.0625 ms, -4.71e-6 at 3, 4 and 8 elements: a steady leak of -2.3e-6 per revolution (-1.74e-5
-# after 8) in the coupler, gained mostly at theta_2 = 315-360 deg, of high order in the elastic
-# field (its J fall as E^-4.3 from E x 0.9 to x 2, smoothly through the coupler's first mode's
-# coincidence with the crank's 8th harmonic at E x 1.05). Not closed: its term is not identified
-FB4_BOUND = 5e-6
-
-
-def test_fb4_balance_reaches_its_own_bound_and_what_is_left_is_the_couplers():
-    x = np.load(DATA / "exudyn_FB4.npz")["design"]
-    imbalance, kinetic_range = balance(FOUR_BAR_LINKAGE, x, 2.5e-4)
-    assert abs(imbalance) < FB4_BOUND * kinetic_range, imbalance / kinetic_range
-    # the coupler nearly rigid (E x 1e4 on it alone): the rest closes to the issue's 1e-6
-    # (measured 2.3e-7 at 0.25 ms, -8.6e-7 at 0.125 ms); with the follower rigid instead -4.9e-6 (-2.0e-5)
-    rigid, rigid_range = balance(FOUR_BAR_LINKAGE, x, 2.5e-4, link_e_factor={"coupler": 1e4})
-    assert abs(rigid) < BOUND * rigid_range, rigid / rigid_range
+@pytest.mark.parametrize("did", ["FB3", "FB4"])
+def test_the_balance_needs_the_field_axial_inertia_in_the_geometric_stiffness(did):
+    # the same torque on a run without the field's own axial inertia in the geometric stiffness
+    # (main before issue #18's fix): measured -9.2e-6 (FB3), -6.8e-6 (FB4) of T's range at 0.25 ms
+    x = np.load(DATA / f"exudyn_{did}.npz")["design"]
+    imbalance, kinetic_range = balance(FOUR_BAR_LINKAGE, x, 2.5e-4, field_axial=False)
+    assert abs(imbalance) > 5 * BOUND * kinetic_range, (did, imbalance / kinetic_range)
