@@ -14,6 +14,10 @@ T; T and U as tests/mechanics/linkage/test_crank_torque_energy.py computes them)
 * the work of the frame terms the modal equations drop (``residual_powers``);
 * the reported torque of runs with the joints' compliance left out or unsmoothed, and with the
   reported torque's terms in the fixed point's joint forces too (``consistent_fixed_point``).
+
+Its figures (docs/validation.md) are of the model before issue #18's fix (the field's own axial
+inertia in the geometric stiffness, the exact crank_torque), commit 5740e4f; the switch
+``_loop_iteration.FIELD_AXIAL_INERTIA`` is turned off below to run that model.
 """
 
 from __future__ import annotations
@@ -39,6 +43,9 @@ from flexmech_problems.mechanics.linkage._dynamics import pin_forces  # noqa: E4
 from flexmech_problems.mechanics.linkage._kinematics import resolve  # noqa: E402
 from flexmech_problems.mechanics.responses import default_time_grid  # noqa: E402
 from tests.mechanics.linkage import test_crank_torque_energy as te  # noqa: E402
+
+# the model before issue #18's fix, whose figures these are (the docstring)
+_loop_iteration.FIELD_AXIAL_INERTIA = False
 
 STEP = 2.5e-4
 

@@ -27,6 +27,10 @@ It prints
   tests) and FB4's periodic leak with ``dN``'s geometric stiffness added to the fixed point as a
   modal load from the previous pass's state (``consistent_axial``): the experiment that shows
   it is the term; FB4's again at 0.125 ms.
+
+Its figures (docs/validation.md) are of the model before issue #18's fix (the field's own axial
+inertia in the geometric stiffness, the exact crank_torque), commit 5740e4f; the switch
+``_loop_iteration.FIELD_AXIAL_INERTIA`` is turned off below to run that model.
 """
 
 from __future__ import annotations
@@ -51,6 +55,9 @@ from flexmech_problems.mechanics.linkage import FOUR_BAR_LINKAGE, SIX_BAR, _coup
 from flexmech_problems.mechanics.linkage import _crank_torque  # noqa: E402
 from flexmech_problems.mechanics.linkage._kinematics import resolve  # noqa: E402
 from tests.mechanics.linkage import test_crank_torque_energy as te  # noqa: E402
+
+# the model before issue #18's fix, whose figures these are (the docstring)
+_loop_iteration.FIELD_AXIAL_INERTIA = False
 
 INNER = slice(1, -1)
 ORIGINAL = _coupled_model._loop_model

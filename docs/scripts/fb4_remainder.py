@@ -29,6 +29,10 @@ tests/mechanics/linkage/test_crank_torque_energy.py computes them), over the ran
 * the coupler's geometric stiffness energy and parametric powers against the running imbalance;
 * in the damped periodic state, the leak per revolution of the reported and the exact pointwise
   torque, and the work per revolution of the frame terms the modal equations drop.
+
+Its figures (docs/validation.md) are of the model before issue #18's fix (the field's own axial
+inertia in the geometric stiffness, the exact crank_torque), commit 5740e4f; the switch
+``_loop_iteration.FIELD_AXIAL_INERTIA`` left on runs today's model (FB4 then closes).
 """
 
 from __future__ import annotations
