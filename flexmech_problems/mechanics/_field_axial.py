@@ -26,7 +26,7 @@ import numpy as np
 
 from . import beam
 
-__all__ = ["field_axial_tensor", "field_axial_load"]
+__all__ = ["field_axial_tensor", "field_axial_load", "contract"]
 
 
 @lru_cache(maxsize=None)
@@ -54,6 +54,46 @@ def field_axial_tensor(n_el: int) -> np.ndarray:
     return out
 
 
+def _contract_py(t3, x, z, out):  # pragma: no mutate block (compiled by numba)
+    # out[t, c, j] = sum_a x[t, a, j] sum_b t3[a, c, b] z[t, b, j], in this order for every design
+    # (design innermost: the compiler vectorises across designs, each lane's sums the same)
+    n_t, na, n = x.shape
+    nc, nb = t3.shape[1], t3.shape[2]
+    inner = np.empty(n)
+    for t in range(n_t):
+        for c in range(nc):
+            for j in range(n):
+                out[t, c, j] = 0.0
+            for a in range(na):
+                for j in range(n):
+                    inner[j] = 0.0
+                for b in range(nb):
+                    v = t3[a, c, b]
+                    if v == 0.0:
+                        continue
+                    for j in range(n):
+                        inner[j] += v * z[t, b, j]
+                for j in range(n):
+                    out[t, c, j] += x[t, a, j] * inner[j]
+    return 0
+
+
+try:  # compiled: the cubic sums are mb^3 per time and design (4096 at 8 elements)
+    import numba as _numba
+except ImportError:  # pragma: no cover - numba is a declared dependency
+    _numba = None  # type: ignore[assignment]
+_contract_kernel = _numba.njit(cache=True)(_contract_py) if _numba is not None else _contract_py
+
+
+def contract(t3, x, z):
+    """``out[:, c] = sum_a x[:, a] sum_b t3[a, c, b] z[:, b]`` of modal states (n_t, m, N), (n_t, nc, N);
+    the sums in a fixed order per design, so that a design's result does not depend on its batch."""
+    x, z = np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(z, dtype=float)
+    out = np.empty((x.shape[0], t3.shape[1], x.shape[2]))
+    _contract_kernel(np.ascontiguousarray(t3, dtype=float), x, z, out)
+    return out
+
+
 def field_axial_load(tensor, q, qd, omega, alpha, length):
     """The modal load (m/s^2, (n_t, mb, N)) of ``dN``'s geometric stiffness on a link's bending
     modes, ``-(1/L) sum_ab T[a, c, b] (2 omega qd_a + alpha q_a) q_b``, to be added to the loads.
@@ -69,23 +109,8 @@ def field_axial_load(tensor, q, qd, omega, alpha, length):
     length : ndarray (N,)
         The link's length (m).
 
-    The sums run in a fixed order (explicit products, not BLAS), so that a design's result does
-    not depend on the batch it is simulated in.
+    The sums run in a fixed order (a compiled loop, not BLAS), so that a design's result does not
+    depend on the batch it is simulated in.
     """
-    mb = q.shape[1]
-    rate = [2.0 * omega * qd[:, a] + alpha * q[:, a] for a in range(mb)]
-    products = {}
-    out = np.empty_like(q)
-    for c in range(mb):
-        acc = np.zeros_like(q[:, 0])
-        for a in range(mb):
-            for b in range(mb):
-                t = tensor[a, c, b]
-                if t == 0.0:
-                    continue
-                key = (a, b)
-                if key not in products:
-                    products[key] = rate[a] * q[:, b]
-                acc = acc + t * products[key]
-        out[:, c] = -acc / length
-    return out
+    rate = 2.0 * omega[:, None] * qd + alpha[:, None] * q
+    return -contract(tensor, rate, q) / length

@@ -30,6 +30,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import beam
+from ._field_axial import contract
 from ._link import combine
 
 __all__ = ["lever_tables", "exact_moment"]
@@ -73,10 +74,11 @@ def _bilinear(mat, x, y):
 
 
 def _cubic(tensor, x, y, z):
-    """``sum_abc tensor[a, b, c] x_a y_b z_c`` (fixed order)."""
-    acc = np.zeros_like(x[:, 0])
-    for a in range(x.shape[1]):
-        acc = acc + x[:, a] * _bilinear(tensor[a], y, z)
+    """``sum_abc tensor[a, b, c] x_a y_b z_c`` (fixed order; ``_field_axial.contract``)."""
+    inner = contract(tensor, x, z)  # (n_t, b, N)
+    acc = np.zeros_like(inner[:, 0])
+    for b in range(inner.shape[1]):
+        acc = acc + y[:, b] * inner[:, b]
     return acc
 
 
