@@ -75,7 +75,11 @@ def _bilinear(mat, x, y):
 
 def _cubic(tensor, x, y, z):
     """``sum_abc tensor[a, b, c] x_a y_b z_c`` (fixed order; ``_field_axial.contract``)."""
-    inner = contract(tensor, x, z)  # (n_t, b, N)
+    return _dot(contract(tensor, x, z), y)
+
+
+def _dot(inner, y):
+    """``sum_b inner[:, b] y[:, b]`` (fixed order)."""
     acc = np.zeros_like(inner[:, 0])
     for b in range(inner.shape[1]):
         acc = acc + y[:, b] * inner[:, b]
@@ -100,8 +104,12 @@ def exact_moment(tables, length, omega, alpha, acc, rigid, bending, axial, rel, 
     # the joints' part of the lever's axial acceleration
     out = -((acc["a0"] - rigid["a0"]) * w0 + (acc["a1"] - rigid["a1"]) * w1)
     # int w u, int w u'' (u = axial modes + u2)
-    w_u = _bilinear(tables.c, qb, qa) + 0.5 * inv * _cubic(tables.kb, qb, qb, qb)
-    w_udd = _bilinear(tables.c, qb, qdda) + inv * (_cubic(tables.kb, qb, qdb, qdb) + _cubic(tables.kb, qb, qb, qddb))
+    # the cubic forms are symmetric in their last two indices: sum K_abc x_a y_b z_c is
+    # contract(K, x, y) . z as well as contract(K, x, z) . y, so the contractions are shared
+    kb_qq = contract(tables.kb, qb, qb)
+    ka_qaq = contract(tables.ka, qa, qb)
+    w_u = _bilinear(tables.c, qb, qa) + 0.5 * inv * _dot(kb_qq, qb)
+    w_udd = _bilinear(tables.c, qb, qdda) + inv * (_cubic(tables.kb, qb, qdb, qdb) + _dot(kb_qq, qddb))
     out = out - w_udd + om2 * w_u
     # the moved chord's arm on the field's acceleration
     w1dd = combine(bb.load[1], qddb)
@@ -109,7 +117,7 @@ def exact_moment(tables, length, omega, alpha, acc, rigid, bending, axial, rel, 
     out = out + de * (an1 + w1dd) - dn * ae1
     # the arm u e: int u (t0 + t1 x_hat + w'' + 2 omega u' + alpha u - omega^2 w), u2 u2 left out
     u_wdd = _bilinear(tables.c, qddb, qa) + 0.5 * inv * _cubic(tables.kb, qddb, qb, qb)
-    u_ud = _bilinear(tables.a, qa, qda) + inv * _cubic(tables.ka, qa, qb, qdb) + 0.5 * inv * _cubic(tables.ka, qda, qb, qb)
-    u_u = _bilinear(tables.a, qa, qa) + inv * _cubic(tables.ka, qa, qb, qb)
+    u_ud = _bilinear(tables.a, qa, qda) + inv * _dot(ka_qaq, qdb) + 0.5 * inv * _cubic(tables.ka, qda, qb, qb)
+    u_u = _bilinear(tables.a, qa, qa) + inv * _dot(ka_qaq, qb)
     out = out + acc["t0"] * a0 + acc["t1"] * a1 + u_wdd - om2 * w_u + 2.0 * omega * u_ud + alpha * u_u
     return out
