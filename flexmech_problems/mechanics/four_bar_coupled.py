@@ -30,7 +30,6 @@ from . import _loop_iteration
 from ._loop_iteration import MAX_PASSES, PASS_TOLERANCE, RELAX_LIMIT, iterate_loop  # the constants re-exported
 from ._link import (
     DIVERGENCE_SCALE,
-    at_all_nodes,
     axial_force_coefficients,
     extrapolated_to_all_nodes,
     combine,
