@@ -87,42 +87,13 @@ def kinetic_by_order(linkage, diag):
     """Per link the parts of T (J, (n_out,)): V = V_R + V_1 + V_2 (rigid body and joints; axial
     modes, bending and their frame rotation; the foreshortening u2 e and its rotation om u2 n);
     RR = |V_R|^2 / 2, R1 = V_R . V_1, 11, R2, 12, 22 alike (times rho A dx)."""
-    m0, q, qd, qdd, axial = diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"]
-    k, data, mb, ma, flex = m0.k, m0.data, m0.mb, m0.ma, linkage.flexible_links
-    inner = slice(1, -1)
-    _, dd_all, _ = m0.joint(q, qd, qdd, axial)
-    dd = dd_all[inner]
-    xs, ws, psi, axr, smat, sfull = te._quadrature(te.N_EL)
-    zero = np.zeros(q.shape[:1] + q.shape[2:])
-    vel = {name: (zero, zero) for name in linkage.joints}
-    for i, name in enumerate(m0.joints):
-        vel[name] = (dd[:, :, i, 0], dd[:, :, i, 1])
-    out = {key: {nm: np.zeros(q.shape[0]) for nm in linkage.dyad_links} for key in ("RR", "R1", "11", "R2", "12", "22")}
-    for nm in linkage.dyad_links:
-        lk = data[nm]
-        length, c, s, w = lk["L"][0], lk["c"][inner, :1], lk["s"][inner, :1], k["links"][nm]["w"][inner, :1]
-        vsx, vsy = (v[inner, :1] for v in k["joints"][lk["start"]]["v"])
-        (dsx, dsy), (dex, dey) = vel[lk["start"]], vel[lk["end"]]
-        ax_, ay_ = vsx + dsx, vsy + dsy
-        bx_, by_ = -length * w * s + dex - dsx, length * w * c + dey - dsy
-        v_r = (ax_ + xs * bx_, ay_ + xs * by_)
-        g = xs.size
-        if nm in flex:
-            j = flex.index(nm)
-            qb, qdb = q[:, j * mb : (j + 1) * mb, 0], qd[:, j * mb : (j + 1) * mb, 0]
-            off = len(flex) * mb + j * ma
-            qa, qda = q[:, off : off + ma, 0], qd[:, off : off + ma, 0]
-            wf, wd = qb @ psi.T, qdb @ psi.T
-            s_x = np.einsum("ta,gab,tb->tg", qb, smat, qb)
-            s_xd = 2 * np.einsum("ta,gab,tb->tg", qb, smat, qdb)
-            s_1, s_1d = np.einsum("ta,ab,tb->t", qb, sfull, qb), 2 * np.einsum("ta,ab,tb->t", qb, sfull, qdb)
-            u1, ud1 = qa @ axr.T, qda @ axr.T
-            u2 = (xs * s_1[:, None] - s_x) / (2 * length)
-            ud2 = (xs * s_1d[:, None] - s_xd) / (2 * length)
-        else:
-            wf = wd = u1 = ud1 = u2 = ud2 = np.zeros((q.shape[0], g))
-        e1, n1 = ud1 - w * wf, wd + w * u1
-        e2, n2 = ud2, w * u2
+    n_t = diag["q"].shape[0]
+    out = {key: {nm: np.zeros(n_t) for nm in linkage.dyad_links} for key in ("RR", "R1", "11", "R2", "12", "22")}
+    for nm, f in te.link_fields(linkage, diag):
+        lk, length, c, s, w, xs, ws = f["lk"], f["length"], f["c"], f["s"], f["w"], f["quad"][0], f["quad"][1]
+        v_r = (f["ax_"] + xs * f["bx_"], f["ay_"] + xs * f["by_"])
+        e1, n1 = f["ud1"] - w * f["wf"], f["wd"] + w * f["u1"]
+        e2, n2 = f["ud2"], w * f["u2"]
         v1 = (e1 * c - n1 * s, e1 * s + n1 * c)
         v2 = (e2 * c - n2 * s, e2 * s + n2 * c)
         half = 0.5 * lk["rho_a"][0] * length

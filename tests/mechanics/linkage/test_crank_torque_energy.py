@@ -60,48 +60,67 @@ def _quadrature(n_el):
             bb.shapes.T @ lm.geometric[0] @ bb.shapes)
 
 
-def field_energy(linkage, diag):
-    """Kinetic and strain energy (J, (n_out,)) of design 0 of a coupled run's diagnostics."""
+def link_fields(linkage, diag):
+    """Per dyad link of design 0 of a coupled run's diagnostics, the pieces of its velocity field
+    at the Gauss points (``field_energy`` sums them; docs/scripts/fb4_remainder.py splits them by
+    order): the chord's start velocity ``ax_, ay_`` and its rate along x_hat ``bx_, by_``, the
+    bending field ``wf, wd``, the axial modes ``u1, ud1`` and the bent link's shift ``u2, ud2``
+    (m, m/s; zeros on a rigid link), and the frame ``c, s, w``, the link's data ``lk``, its
+    flexible index ``j`` (None when rigid) and the quadrature ``quad``."""
     m0, q, qd, qdd, axial = diag["model"], diag["q"], diag["qd"], diag["qdd"], diag["axial"]
     k, data, mb, ma, flex = m0.k, m0.data, m0.mb, m0.ma, linkage.flexible_links
     inner = slice(1, -1)
     _, dd_all, _ = m0.joint(q, qd, qdd, axial)
     dd = dd_all[inner]
-    xs, ws, psi, axr, smat, sfull = _quadrature(N_EL)
+    quad = _quadrature(N_EL)
+    xs, ws, psi, axr, smat, sfull = quad
     zero = np.zeros(q.shape[:1] + q.shape[2:])
     vel = {name: (zero, zero) for name in linkage.joints}
     for i, name in enumerate(m0.joints):
         vel[name] = (dd[:, :, i, 0], dd[:, :, i, 1])
-    kinetic, strain = np.zeros(q.shape[0]), np.zeros(q.shape[0])
     for nm in linkage.dyad_links:
         lk = data[nm]
         length, c, s, w = lk["L"][0], lk["c"][inner, :1], lk["s"][inner, :1], k["links"][nm]["w"][inner, :1]
         vsx, vsy = (v[inner, :1] for v in k["joints"][lk["start"]]["v"])
         (dsx, dsy), (dex, dey) = vel[lk["start"]], vel[lk["end"]]
-        ax_, ay_ = vsx + dsx, vsy + dsy  # the chord's start
-        bx_, by_ = -length * w * s + dex - dsx, length * w * c + dey - dsy  # its rate along x_hat
+        f = dict(lk=lk, length=length, c=c, s=s, w=w, quad=quad, j=None,
+                 ax_=vsx + dsx, ay_=vsy + dsy,  # the chord's start
+                 bx_=-length * w * s + dex - dsx, by_=length * w * c + dey - dsy)  # its rate along x_hat
         if nm in flex:
             j = flex.index(nm)
             qb, qdb = q[:, j * mb : (j + 1) * mb, 0], qd[:, j * mb : (j + 1) * mb, 0]
             off = len(flex) * mb + j * ma
             qa, qda = q[:, off : off + ma, 0], qd[:, off : off + ma, 0]
-            wf, wd = qb @ psi.T, qdb @ psi.T
             s_x = np.einsum("ta,gab,tb->tg", qb, smat, qb)
             s_xd = 2 * np.einsum("ta,gab,tb->tg", qb, smat, qdb)
             s_1, s_1d = np.einsum("ta,ab,tb->t", qb, sfull, qb), 2 * np.einsum("ta,ab,tb->t", qb, sfull, qdb)
-            u = qa @ axr.T + (xs * s_1[:, None] - s_x) / (2 * length)  # axial modes + u2
-            ud = qda @ axr.T + (xs * s_1d[:, None] - s_xd) / (2 * length)
+            f.update(j=j, qb=qb, qa=qa, wf=qb @ psi.T, wd=qdb @ psi.T, u1=qa @ axr.T, ud1=qda @ axr.T,
+                     u2=(xs * s_1[:, None] - s_x) / (2 * length), ud2=(xs * s_1d[:, None] - s_xd) / (2 * length))
+        else:
+            none = np.zeros((q.shape[0], xs.size))
+            f.update(wf=none, wd=none, u1=none, ud1=none, u2=none, ud2=none)
+        yield nm, f
+
+
+def field_energy(linkage, diag):
+    """Kinetic and strain energy (J, (n_out,)) of design 0 of a coupled run's diagnostics."""
+    m0, q, axial = diag["model"], diag["q"], diag["axial"]
+    inner = slice(1, -1)
+    kinetic, strain = np.zeros(q.shape[0]), np.zeros(q.shape[0])
+    for nm, f in link_fields(linkage, diag):
+        lk, length, c, s, w, xs, ws = f["lk"], f["length"], f["c"], f["s"], f["w"], f["quad"][0], f["quad"][1]
+        if f["j"] is not None:
+            j, qb, qa = f["j"], f["qb"], f["qa"]
             om_b, om_a = m0.omegas_b[j][:, 0], m0.omegas_a[j][:, 0]
             strain += 0.5 * lk["rho_a"][0] * length * ((om_b**2 * qb**2).sum(1) + (om_a**2 * qa**2).sum(1))
             # the mean axial strain delta / L of the chord's elongation under the axial force
             # (the axial strain is delta / L + u', and int u' = 0 for fixed-fixed axial modes)
             delta = m0.elongation(axial[j], nm)[inner, 0]
             strain += 0.5 * lk["E"][0] * lk["area"][0] / length * delta**2
-        else:
-            wf = wd = u = ud = np.zeros((q.shape[0], xs.size))
-        ee, en = ud - w * wf, wd + w * u  # the elastic field's velocity along e and n
-        vx = ax_ + xs * bx_ + ee * c - en * s
-        vy = ay_ + xs * by_ + ee * s + en * c
+        u, ud = f["u1"] + f["u2"], f["ud1"] + f["ud2"]  # axial modes + u2
+        ee, en = ud - w * f["wf"], f["wd"] + w * u  # the elastic field's velocity along e and n
+        vx = f["ax_"] + xs * f["bx_"] + ee * c - en * s
+        vy = f["ay_"] + xs * f["by_"] + ee * s + en * c
         kinetic += 0.5 * lk["rho_a"][0] * length * ((vx**2 + vy**2) @ ws)
     return kinetic, strain
 
