@@ -41,7 +41,9 @@ def test_uniform_thickness_equals_the_scalar_rod(n, rotating_frame):
     opts = dict(PAPER, n_elements=n, rotating_frame=rotating_frame)
     a = fm.simulate_slider_crank(X, **opts)
     b = fm.simulate_slider_crank(X, rod_thickness=np.repeat(X[:, 4:5], n, axis=1), **opts)
-    assert _worst(a, b) < 1e-12
+    # two routes to the same modes (the shared basis, a batched Cholesky per design): 1e-12 apart
+    # under OpenBLAS's SkylakeX kernels, 2.2e-12 under its Haswell ones (tests/_rounding.py)
+    assert _worst(a, b) < 1e-11
     np.testing.assert_array_equal(a.valid, b.valid)
 
 
