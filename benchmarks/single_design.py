@@ -101,10 +101,12 @@ def converged_step(mod, design, n_el, reference, tolerance):
     (step, error, change)."""
     trials, previous, dt = [], None, FIRST_STEP
     while dt >= SMALLEST_STEP:
+        t0 = time.process_time()
         ch = exudyn_run(mod, design, n_el, dt)
+        cpu = time.process_time() - t0
         err = accuracy(ch, reference)["rod_midpoint_deflection"]
         change = np.nan if previous is None else accuracy(ch, previous)["rod_midpoint_deflection"]
-        trials.append((dt, err, change))
+        trials.append((dt, err, change, cpu))
         if change <= tolerance * err:
             return dt, trials
         previous, dt = ch, dt / 2
@@ -180,14 +182,17 @@ def comparison(args, mod):
             design, n_elements=n, **EXUDYN_OPTIONS), args.repeat,
             f"simulate_slider_crank, {n} el.")
     if mod is not None:
-        print(f"Exudyn {mod.exu.__version__}: time step per mesh, halving from {FIRST_STEP * 1e3:g} ms "
-              f"until the deflection changes by <= {args.dt_tolerance:g} x its error against the "
-              f"reference")
+        print(f"Exudyn {mod.exu.__version__}: the time step of each mesh, halved from {FIRST_STEP * 1e3:g} ms "
+              f"until the deflection changes by <= {args.dt_tolerance:g} x its error against the reference")
+        print(f"{'elements':>10s} {'step us':>10s} {'deflection err':>15s} {'change':>10s} {'CPU ms (one run)':>17s}")
         for n in ELEMENTS:
             dt, trials = converged_step(mod, design, n, reference, args.dt_tolerance)
-            print(f"  {n} el.: " + "; ".join(f"{t * 1e6:g} us {e:.2e}" + ("" if np.isnan(c) else f" (change {c:.1e})")
-                                             for t, e, c in trials)
-                  + ("" if dt else "  -> not converged"))
+            for t, e, c, cpu in trials:
+                mark = "  <- converged" if t == dt else ""
+                print(f"{n:10d} {t * 1e6:10g} {e:15.2e} {'' if np.isnan(c) else f'{c:.1e}':>10s} "
+                      f"{1e3 * cpu:17.0f}{mark}")
+            if dt is None:
+                print(f"{n:10d}  not converged down to {SMALLEST_STEP * 1e6:g} us")
             if dt is not None:
                 variants[f"exudyn {n} {dt}"] = ("exudyn", lambda n=n, dt=dt: exudyn_run(mod, design, n, dt), 1,
                                                 f"Exudyn ANCF, {n} el., dt {dt * 1e6:g} us")
