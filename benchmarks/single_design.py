@@ -9,8 +9,8 @@ same design and one four-bar call, best of ``--repeat`` (wall and process CPU ti
 Then the comparison with Exudyn on one design at equal accuracy, in the conditions of the stored
 Exudyn reference ``tests/data/exudyn_SC1.npz`` (Table I design, undeformed start, zero damping;
 32 ANCF cable elements, generalized-alpha, dt = 2.5e-6 s): our ``simulate_slider_crank`` with
-``zeta=0, initial_state="undeformed"`` (the options of docs/scripts/validation.py) and 2, 4, 8
-elements, and, with ``--exudyn`` and Exudyn installed (the ``validation`` extra), Exudyn's own
+``zeta=0, initial_state="undeformed"`` (the options of docs/scripts/validation.py) and 2, 4, 8,
+16 elements, and, with ``--exudyn`` and Exudyn installed (the ``validation`` extra), Exudyn's own
 runs of that model, built by ``tests/data/make_exudyn_reference.py`` (imported by path; its
 sensors here record on the 121-point grid, which leaves every step size open), with 2, 4, 8
 elements at the coarsest step that is converged for that mesh (halving from 1 ms until halving
@@ -54,7 +54,8 @@ EXUDYN_OPTIONS = {"zeta": 0.0, "initial_state": "undeformed"}
 CHANNELS = ("rod_midpoint_deflection", "slider_velocity", "slider_acceleration")
 SHORT = {"rod_midpoint_deflection": "deflection", "slider_velocity": "velocity",
          "slider_acceleration": "acceleration"}
-ELEMENTS = (2, 4, 8)
+ELEMENTS = (2, 4, 8)          # Exudyn's meshes
+OUR_ELEMENTS = (2, 4, 8, 16)  # 16: where our model's difference from the exact one levels off
 REFERENCE_STEP_ELEMENTS = (2, 4)
 FIRST_STEP = 1e-3      # s; halved: every step divides the 4 ms output step and the 0.48 s run
 SMALLEST_STEP = 2.5e-6  # s; the search stops before a step finer than the reference's own
@@ -177,7 +178,7 @@ def comparison(args, mod):
     start = time.perf_counter()
 
     variants = {}   # name -> (kind, callable, calls per round, label)
-    for n in ELEMENTS:
+    for n in OUR_ELEMENTS:
         variants[f"ours {n}"] = ("ours", lambda n=n: fm.simulate_slider_crank(
             design, n_elements=n, **EXUDYN_OPTIONS), args.repeat,
             f"simulate_slider_crank, {n} el.")

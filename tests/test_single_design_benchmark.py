@@ -67,7 +67,10 @@ def test_without_exudyn_only_our_side_is_printed(bench, capsys, monkeypatch):
 def test_exudyn_run_on_the_output_grid_is_the_reference_scripts_run(bench):
     """Recording the sensors on the 121-point grid (so that coarse steps work) leaves the solution
     as it is: the same samples, bit for bit, as the script's own 0.1 ms sensors."""
-    pytest.importorskip("exudyn")
+    try:
+        import exudyn  # noqa: F401
+    except ImportError:
+        pytest.skip("Exudyn is optional (the validation extra)")
     spec = importlib.util.spec_from_file_location("_mer_plain", bench.EXUDYN_SCRIPT)
     plain = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(plain)
