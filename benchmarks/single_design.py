@@ -1,6 +1,7 @@
 """One design, one call: our simulators' cost against Exudyn's for the same slider-crank run.
 
-Run:  python benchmarks/single_design.py [--repeat 30] [--exudyn] [--rounds 3]
+Run:  python benchmarks/single_design.py [--repeat 30] [--exudyn] [--rounds 3] [--dt-tolerance 0.25]
+      [--no-reference-step]
 
 First times one call of ``simulate_slider_crank`` for the Table I design (every response, 121
 outputs over 0.48 s, default model) with 2, 4 and 8 elements, the fused kernel's errors for the
