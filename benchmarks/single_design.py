@@ -136,14 +136,20 @@ def _cpu_best(fn, repeat):
 
 
 def _cpu_name():
+    """The CPU's model name, and LLVM's name for its generation (``znver5``...): "AMD EPYC" alone
+    covers generations whose speeds differ."""
+    import llvmlite.binding  # numba's; already loaded with it
+
+    name = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
                 if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
+                    name = line.split(":", 1)[1].strip()
+                    break
     except OSError:
         pass
-    return platform.processor() or platform.machine()
+    return f"{name} ({llvmlite.binding.get_host_cpu_name()})"
 
 
 def our_side(repeat):
