@@ -14,7 +14,9 @@ import numpy as np
 from ._fused_coupled import propagate_coupled_links as _propagate_coupled_links
 from ._fused_coupled_unrolled import MB as _UNROLLED_MB
 from ._fused_coupled_unrolled import NAX as _UNROLLED_NAX
-from ._fused_coupled_unrolled import propagate_coupled_links_10 as _propagate_coupled_links_10
+from ._fused_coupled_unrolled import four_bar_load_shares_10 as _load_shares_10
+from ._fused_coupled_unrolled import propagate_coupled_bending_8 as _bending_8
+from ._fused_coupled_unrolled import propagate_rotating_bending_8 as _rotating_bending_8
 from ._fused_slider_crank import _solve
 from ._link import DIVERGENCE_SCALE
 
@@ -202,14 +204,51 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
     return peak
 
 
+def _same_bits_py(a, b):  # pragma: no mutate block (numba)
+    # a and b the same float, signed zeros told apart (NaN never the same: recompute)
+    return a == b and np.copysign(1.0, a) == np.copysign(1.0, b)
+
+
+def _split_step_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo, mb, q0, qd0, h, r,
+                   start, n_t, bl1, racc, qs, keep_r, dld, ax, diag):  # pragma: no mutate block (numba)
+    # propagate_coupled_links for the default 2 elements, split (_fused_coupled_unrolled): the axial
+    # modes and the bending modes' load shares depend on the design's loads and start only, not on
+    # the coupling, so they are computed in its first pass and kept (qs's axial columns, dld, ax[5]
+    # their peak) for the later passes (the joint-force correction's, a diverging design's rerun),
+    # which propagate the bending blocks alone. ax[0] says whether they are there, ax[1:5] the axial
+    # start they were computed from: a later pass whose start differs (only a non-finite solve can
+    # make it) recomputes them. diag: every geometric coefficient is 0.0 (the rotating-frame term
+    # alone), the diagonal route then, the dense one if q or q' leaves the finite range
+    o = 2 * mb
+    same = ax[0] == 1.0
+    for i in range(2):
+        same = same and _same_bits(ax[1 + i], q0[o + i]) and _same_bits(ax[3 + i], qd0[o + i])
+    if not same:
+        ax[5] = _load_shares_10(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, q0, qd0, h, r, start, n_t, qs, dld)
+        ax[0] = 1.0
+        ax[1], ax[2], ax[3], ax[4] = q0[o], q0[o + 1], qd0[o], qd0[o + 1]
+    peak = np.nan
+    if diag:
+        peak = _rotating_bending_8(n, load, dld, er, ei, wcr, wci, s2r, wd, pc, dpc, n_geo, q0, qd0, h, r, start, n_t,
+                                   qs)
+    if not peak < np.inf:  # not taken, or not finite: the dense route (the general route's bits)
+        peak = _bending_8(n, load, dld, er, ei, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo, q0, qd0, h, r, start,
+                          n_t, bl1, racc, qs, keep_r)
+    # the peak over all modes: NaN if either part is, else the larger (the max is order-free)
+    if peak != peak or ax[5] != ax[5]:
+        return np.nan
+    return max(peak, ax[5])
+
+
 def _step_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0, qd0, h,
-             r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r):  # pragma: no mutate block (numba)
+             r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r, dld, ax,
+             diag):  # pragma: no mutate block (numba)
     # the coupled model through _fused_coupled.propagate_coupled_links (one function, no calls in
     # the step; the same bits as _propagate's coupled route, which the tests compare it with)
     if has_c and gm.shape[1] == _UNROLLED_MB and q0.shape[0] == 2 * _UNROLLED_MB + _UNROLLED_NAX:
-        # the default 2 elements: the same step unrolled into scalar locals (same bits)
-        return _propagate_coupled_links_10(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo,
-                                           gm.shape[1], q0, qd0, h, r, start, n_t, bl1, racc, qs, keep_r)
+        # the default 2 elements: the same step unrolled into scalar locals and split (same bits)
+        return _split_step(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo, gm.shape[1], q0,
+                           qd0, h, r, start, n_t, bl1, racc, qs, keep_r, dld, ax, diag)
     if has_c:
         return _propagate_coupled_links(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo,
                                         gm.shape[1], q0, qd0, h, r, start, n_t, bl1, racc, qs, keep_r)
@@ -217,12 +256,13 @@ def _step_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm,
                       h, r, start, n_t, bl1, racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1, cm, cdm, keep_r)
 
 
-def _rates_py(pc, dpc, h):  # pragma: no mutate block (numba)
-    # time derivatives as numpy.gradient(edge_order=2) along the grid (mechanics._link.rate)
+def _rates_py(pc, dpc, h, n_col):  # pragma: no mutate block (numba)
+    # time derivatives as numpy.gradient(edge_order=2) along the grid (mechanics._link.rate), of
+    # the first n_col columns
     n_nodes = pc.shape[0]
     two_h = 2.0 * h
     for lk in range(pc.shape[1]):
-        for jj in range(pc.shape[2]):
+        for jj in range(n_col):
             for k in range(1, n_nodes - 1):
                 dpc[k, lk, jj] = (pc[k + 1, lk, jj] - pc[k - 1, lk, jj]) / two_h
             dpc[0, lk, jj] = -1.5 / h * pc[0, lk, jj] + 2.0 / h * pc[1, lk, jj] + -0.5 / h * pc[2, lk, jj]
@@ -231,7 +271,8 @@ def _rates_py(pc, dpc, h):  # pragma: no mutate block (numba)
 
 
 def _fill_geo_py(pc, ncoef, den, geo_on, n_geo):  # pragma: no mutate block (numba)
-    # the geometric columns of the coupling: N / (rho A L^2), or zero for a link set free of it
+    # the first n_geo geometric columns of the coupling: N / (rho A L^2), or zero for a link set
+    # free of it
     for k in range(pc.shape[0]):
         for lk in range(2):
             for j in range(n_geo):
@@ -305,6 +346,8 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
             for b in range(mb):
                 gt[jj, b * mb + a] = gm[jj, a, b]
     kmat = np.empty((mb, mb))
+    dld = np.empty((n_nodes, 2 * m))  # the split route's load shares, per step (_split_step)
+    ax = np.zeros(6)  # whether they are there, the axial start they are for, the axial peak
     den = np.empty(2)
     lens = np.empty(2)
     # the symmetric quadratic forms folded onto a <= b, as mechanics._link.quadratic
@@ -323,6 +366,7 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
         den[0] = rho_av[n, 0] * l3**2
         den[1] = rho_av[n, 1] * l4**2
         ok = True
+        ax[0] = 0.0  # a new design: no load shares yet
         for i in range(m):
             if not np.isfinite(wv[n, i]):
                 ok = False
@@ -383,8 +427,14 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
             n2 = 0.5 * ral4 * a1_4
             ncoef[k, 1, 0], ncoef[k, 1, 1], ncoef[k, 1, 2] = fe4 - n1 - n2, n1, n2
             # the first bending mode's buckling quotient (mechanics._link.buckling)
-            quo = (ncoef[k, 0, 0] / den[0] * gmat[0, 0, 0] + ncoef[k, 0, 1] / den[0] * gmat[1, 0, 0]
-                   + ncoef[k, 0, 2] / den[0] * gmat[2, 0, 0]) / wv[n, 0] ** 2
+            # N_j / (rho A L^2): the coupling's geometric columns (kept unless the screening below
+            # sets them free) and the buckling quotient's terms
+            p0 = ncoef[k, 0, 0] / den[0]
+            p1 = ncoef[k, 0, 1] / den[0]
+            p2 = ncoef[k, 0, 2] / den[0]
+            if n_geo > 0:
+                pc[k, 0, 0], pc[k, 0, 1], pc[k, 0, 2] = p0, p1, p2
+            quo = (p0 * gmat[0, 0, 0] + p1 * gmat[1, 0, 0] + p2 * gmat[2, 0, 0]) / wv[n, 0] ** 2
             if quo != quo:
                 if not nan0:
                     w0 = k
@@ -392,8 +442,12 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
             elif not nan0 and (k == 0 or quo < qmin0):
                 qmin0 = quo
                 w0 = k
-            quo = (ncoef[k, 1, 0] / den[1] * gmat[0, 0, 0] + ncoef[k, 1, 1] / den[1] * gmat[1, 0, 0]
-                   + ncoef[k, 1, 2] / den[1] * gmat[2, 0, 0]) / wv[n, mb] ** 2
+            p0 = ncoef[k, 1, 0] / den[1]
+            p1 = ncoef[k, 1, 1] / den[1]
+            p2 = ncoef[k, 1, 2] / den[1]
+            if n_geo > 0:
+                pc[k, 1, 0], pc[k, 1, 1], pc[k, 1, 2] = p0, p1, p2
+            quo = (p0 * gmat[0, 0, 0] + p1 * gmat[1, 0, 0] + p2 * gmat[2, 0, 0]) / wv[n, mb] ** 2
             if quo != quo:
                 if not nan1:
                     w1 = k
@@ -419,16 +473,17 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                     kmat[a, a] += wv[n, lk * mb + a] ** 2
                 if _not_pd(kmat) or bratio[n, lk] >= 1.0:
                     unstable = True
-        if n_geo > 0:
-            _fill_geo(pc, ncoef, den, not unstable, n_geo)
+        if n_geo > 0 and unstable:
+            _fill_geo(pc, ncoef, den, False, n_geo)
         if has_c:
-            _rates(pc, dpc, h)
+            _rates(pc, dpc, h, ncol)
         scale = DIVERGENCE_SCALE * min(l3, l4)
         correct = geo and not unstable  # this pass's accelerations correct the axial forces
+        rot_only = rotating and (unstable or n_geo == 0)  # the geometric columns all 0.0
         _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
         peak = _step(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo, has_c, q0,
                           qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk, c0, cd0, c1, cd1,
-                          cm, cdm, correct)
+                          cm, cdm, correct, dld, ax, rot_only)
         if geo and not unstable:
             rerun = False
             if not peak <= scale:  # diverges under its axial force: masked, rerun without it
@@ -446,22 +501,23 @@ def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea,
                     dfy = (r3 * s4 + r4 * s3) / sin43
                     ncoef[k, 0, 0] += dfx * c3 + dfy * s3
                     ncoef[k, 1, 0] += -(dfx * c4 + dfy * s4)
-                _fill_geo(pc, ncoef, den, True, n_geo)
-                _rates(pc, dpc, h)
+                # only the constant term N_0 changed: its column and its rate
+                _fill_geo(pc, ncoef, den, True, 1)
+                _rates(pc, dpc, h, 1)
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
                 peak = _step(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
-                                  c0, cd0, c1, cd1, cm, cdm, False)
+                                  c0, cd0, c1, cd1, cm, cdm, False, dld, ax, False)
                 if not peak <= scale:  # the correction tipped it over
                     unstable = True
                     rerun = True
             if rerun:
                 _fill_geo(pc, ncoef, den, False, n_geo)
-                _rates(pc, dpc, h)
+                _rates(pc, dpc, h, n_geo)  # the rotating-frame column is unchanged
                 _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
                 peak = _step(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gm, gt, n_geo,
                                   has_c, q0, qd0, h, r, start, n_t, bload[1], racc, qs, zr, zi, zcr, zci, qk, qdk,
-                                  c0, cd0, c1, cd1, cm, cdm, False)
+                                  c0, cd0, c1, cd1, cm, cdm, False, dld, ax, rotating)
         buckles[n] = unstable
         # responses at the output times (kinematics nodes are one ahead: they start at -h)
         dmax0 = 0.0
@@ -577,6 +633,8 @@ if _numba is not None:
     _block_matrix = _njit(_block_matrix_py)
     _start = _njit(_start_py)
     _propagate = _njit(_propagate_py)
+    _same_bits = _njit(_same_bits_py)
+    _split_step = _njit(_split_step_py)
     _step = _njit(_step_py)
     _rates = _njit(_rates_py)
     _fill_geo = _njit(_fill_geo_py)
@@ -584,5 +642,6 @@ if _numba is not None:
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
     _coupling_at = _apply2 = _block_matrix = _start = _propagate = _step = _rates = _fill_geo = _not_pd = _kernel = None
+    _same_bits = _split_step = None
 
 kernel = _kernel

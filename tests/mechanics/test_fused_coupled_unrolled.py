@@ -81,6 +81,24 @@ def test_slider_crank_step_is_bit_identical_to_the_general_one(rotating, r, star
         _same_bits(ref, got)
 
 
+def _run_split(n, case, q0, qd0, r, start, n_t, bl1, keep_r, rotating_only=False):
+    # the four-bar's split route: the axial modes and the load shares once, then the bending blocks
+    n_geo, mb, m, gt, load, pc, dpc, w = case
+    er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2 = w
+    qs = np.full((n_t, m), np.nan)
+    racc = np.full((2, load.shape[0] - 2), np.nan)
+    dld = np.full((load.shape[0], 2 * m), np.nan)
+    pa = unrolled.four_bar_load_shares_10(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, q0, qd0, H, r, start, n_t, qs,
+                                          dld)
+    if rotating_only:
+        pb = unrolled.propagate_rotating_bending_8(n, load, dld, er, ei, wcr, wci, s2r, wd, pc, dpc, n_geo, q0, qd0, H, r,
+                                                   start, n_t, qs)
+    else:
+        pb = unrolled.propagate_coupled_bending_8(n, load, dld, er, ei, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo,
+                                                  q0, qd0, H, r, start, n_t, bl1, racc, qs, keep_r)
+    return np.array([np.nan if pa != pa or pb != pb else max(pa, pb)]), qs, racc
+
+
 @pytest.mark.parametrize("rotating, r, start, keep_r", [(True, 1, 0, True), (False, 3, 2, True), (True, 2, 1, False)])
 def test_four_bar_step_is_bit_identical_to_the_general_one(rotating, r, start, keep_r):
     rng = np.random.default_rng(9)
@@ -92,10 +110,80 @@ def test_four_bar_step_is_bit_identical_to_the_general_one(rotating, r, start, k
     for n in range(case[-1][0].shape[0]):
         q0, qd0 = rng.standard_normal(m), rng.standard_normal(m)
         ref = _run_links(propagate_coupled_links, n, case, q0, qd0, r, start, n_t, bl1, keep_r)
-        got = _run_links(unrolled.propagate_coupled_links_10, n, case, q0, qd0, r, start, n_t, bl1, keep_r)
+        got = _run_split(n, case, q0, qd0, r, start, n_t, bl1, keep_r)
         assert np.isfinite(ref[1]).all() and 0.0 < ref[0][0] < 1e6
         assert np.isfinite(ref[2]).all() == keep_r
         _same_bits(ref, got)
+
+
+@pytest.mark.parametrize("r, start", [(1, 0), (2, 1)])
+def test_rotating_only_bending_is_bit_identical_to_the_general_one(r, start):
+    # every geometric coefficient 0.0 (a design screened as buckling, its rerun): the diagonal
+    # route gives the dense route's bits, signed zeros included
+    rng = np.random.default_rng(21)
+    case = list(_case(rng, True, links=True))
+    n_geo, mb, m = case[0], case[1], case[2]
+    case[5][:, :, :n_geo] = 0.0  # as _fill_geo sets a link free of its axial force
+    case[6][:, :, :n_geo] = 0.0  # and _rates gives for a zero column
+    case[5][7, 1, n_geo] = -0.0
+    case[6][8, 0, n_geo] = -0.0
+    n_t = (case[4].shape[0] - 3 - start) // r + 1
+    bl1 = rng.standard_normal(mb)
+    for n in range(case[-1][0].shape[0]):
+        q0, qd0 = rng.standard_normal(m), rng.standard_normal(m)
+        q0[1], qd0[2], q0[5] = 0.0, -0.0, -0.0
+        ref = _run_links(propagate_coupled_links, n, case, q0, qd0, r, start, n_t, bl1, False)
+        got = _run_split(n, case, q0, qd0, r, start, n_t, bl1, False, rotating_only=True)
+        assert np.isfinite(ref[1]).all() and 0.0 < ref[0][0] < 1e6
+        _same_bits(ref, got)
+
+
+def test_rotating_only_bending_gives_nan_when_it_leaves_the_finite_range():
+    # a growing step (|e^{sh}| = 1e7) overflows within the run: the diagonal route's bits would no
+    # longer be the dense route's (0 * inf), so it returns NaN for the caller to take the dense one
+    rng = np.random.default_rng(22)
+    case = list(_case(rng, True, links=True, n_des=1))
+    n_geo, mb, m = case[0], case[1], case[2]
+    case[5][:, :, :n_geo] = 0.0
+    case[6][:, :, :n_geo] = 0.0
+    er, ei = case[7][0], case[7][1]
+    er[:], ei[:] = 1e7 * np.cos(0.3), 1e7 * np.sin(0.3)
+    q0, qd0 = rng.standard_normal(m), rng.standard_normal(m)
+    n_t = case[4].shape[0] - 2
+    got = _run_split(0, case, q0, qd0, 1, 0, n_t, rng.standard_normal(mb), False, rotating_only=True)
+    ref = _run_links(propagate_coupled_links, 0, case, q0, qd0, 1, 0, n_t, rng.standard_normal(mb), False)
+    assert not np.isfinite(ref[1]).all()
+    assert np.isnan(got[0][0])
+
+
+def test_split_step_recomputes_the_axial_modes_for_another_start():
+    # the kernel keeps the axial modes and load shares of a design's first pass for its later
+    # passes; a later pass from another axial start must not reuse them
+    from flexmech_problems.mechanics import _fused_four_bar_kernel as k
+
+    rng = np.random.default_rng(23)
+    n_geo, mb, m, gt, load, pc, dpc, w = _case(rng, True, links=True, n_des=1)
+    n_t = load.shape[0] - 2
+    bl1 = rng.standard_normal(mb)
+
+    def run(ax, dld, qs, q0, qd0):
+        racc = np.full((2, load.shape[0] - 2), np.nan)
+        peak = k._split_step(0, load, *w, pc, dpc, gt, n_geo, mb, q0, qd0, H, 1, 0, n_t, bl1, racc, qs, True, dld, ax,
+                             False)
+        return np.array([peak]), qs.copy(), racc
+
+    q0, qd0 = rng.standard_normal(m), rng.standard_normal(m)
+    q0b = q0.copy()
+    q0b[2 * mb + 1] += 1.0  # another axial start
+    for first, second in ((q0, q0b), (q0, q0)):
+        ax, dld, qs = np.zeros(6), np.full((load.shape[0], 2 * m), np.nan), np.full((n_t, m), np.nan)
+        run(ax, dld, qs, first, qd0)
+        again = run(ax, dld, qs, second, qd0)
+        fresh = run(np.zeros(6), np.full((load.shape[0], 2 * m), np.nan), np.full((n_t, m), np.nan), second, qd0)
+        _same_bits(fresh, again)
+        ref = _run_links(propagate_coupled_links, 0, (n_geo, mb, m, gt, load, pc, dpc, w), second, qd0, 1, 0, n_t, bl1,
+                         True)
+        _same_bits(ref, again)
 
 
 def test_a_regrouped_sum_is_caught():
