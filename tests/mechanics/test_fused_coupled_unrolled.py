@@ -91,8 +91,8 @@ def _run_split(n, case, q0, qd0, r, start, n_t, bl1, keep_r, rotating_only=False
     pa = unrolled.four_bar_load_shares_10(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, q0, qd0, H, r, start, n_t, qs,
                                           dld)
     if rotating_only:
-        pb = unrolled.propagate_rotating_bending_8(n, load, dld, er, ei, wcr, wci, s2r, wd, pc, dpc, n_geo, q0, qd0, H, r,
-                                                   start, n_t, qs)
+        pb = unrolled.propagate_rotating_bending_8(n, load, dld, er, ei, wcr, wci, s2r, wd, pc, dpc, n_geo, q0, qd0,
+                                                   H, r, start, n_t, qs)
     else:
         pb = unrolled.propagate_coupled_bending_8(n, load, dld, er, ei, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo,
                                                   q0, qd0, H, r, start, n_t, bl1, racc, qs, keep_r)
