@@ -14,7 +14,9 @@ rotating-frame term alone: a design screened as buckling, or its rerun), with th
 products only. Every weight, modal state and entry of the coupling matrices and their rates is a
 scalar local: no arrays, no index arithmetic, no loops in the step but the sum over the coupling
 matrices. The floating-point operations are the general route's, in the same order, so the
-results are the same bits (tests/mechanics/test_fused_coupled_unrolled.py). The axial modes carry
+results are the same bits (tests/mechanics/test_fused_coupled_unrolled.py; the diagonal route
+leaves out the general route's products with the +0.0 entries, whose +-0 change no sum while q
+and q' are finite, and returns NaN when they are not). The axial modes carry
 no coupling: their ``C q`` is the 0.0 the general route's zeroed state holds, kept as a literal
 so that ``w * 0.0`` and ``x - 0.0`` round and sign their zeros as there.
 Why: the general step spends instructions on addressing its per-mode arrays; here every operand
