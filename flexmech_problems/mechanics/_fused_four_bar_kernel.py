@@ -15,7 +15,7 @@ from ._fused_coupled import propagate_coupled_links as _propagate_coupled_links
 from ._fused_coupled_unrolled import MB as _UNROLLED_MB
 from ._fused_coupled_unrolled import NAX as _UNROLLED_NAX
 from ._fused_coupled_unrolled import propagate_coupled_links_10 as _propagate_coupled_links_10
-from ._fused_slider_crank import _solve
+from ._fused_linalg import _not_pd, _solve
 from ._link import DIVERGENCE_SCALE
 
 __all__ = ["kernel", "available"]
@@ -236,30 +236,6 @@ def _fill_geo_py(pc, ncoef, den, geo_on, n_geo):  # pragma: no mutate block (num
         for lk in range(2):
             for j in range(n_geo):
                 pc[k, lk, j] = ncoef[k, lk, j] / den[lk] if geo_on else 0.0
-
-
-def _not_pd_py(kmat):  # pragma: no mutate block (numba)
-    # whether a small symmetric matrix is not positive definite (Cholesky), NaN-safe: False if
-    # any entry is not finite (as eigvalsh on a masked row gives NaN, and NaN <= 0 is False)
-    mb = kmat.shape[0]
-    for a in range(mb):
-        for b in range(mb):
-            if not np.isfinite(kmat[a, b]):
-                return False
-    for j in range(mb):
-        d = kmat[j, j]
-        for p in range(j):
-            d -= kmat[j, p] * kmat[j, p]
-        if not d > 0.0:
-            return True
-        d = np.sqrt(d)
-        kmat[j, j] = d
-        for i in range(j + 1, mb):
-            s = kmat[i, j]
-            for p in range(j):
-                s -= kmat[i, p] * kmat[j, p]
-            kmat[i, j] = s / d
-    return False
 
 
 def _kernel_py(th3v, c2, s2, cth, sth, omega, h, l1v, l2v, l3v, l4v, rho_av, ea, e_mod, area, hh, geo, n_geo,
@@ -580,9 +556,8 @@ if _numba is not None:
     _step = _njit(_step_py)
     _rates = _njit(_rates_py)
     _fill_geo = _njit(_fill_geo_py)
-    _not_pd = _njit(_not_pd_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _coupling_at = _apply2 = _block_matrix = _start = _propagate = _step = _rates = _fill_geo = _not_pd = _kernel = None
+    _coupling_at = _apply2 = _block_matrix = _start = _propagate = _step = _rates = _fill_geo = _kernel = None
 
 kernel = _kernel

@@ -30,6 +30,7 @@ from ._fused_coupled import propagate_coupled as _propagate_coupled
 from ._fused_coupled_unrolled import MA as _UNROLLED_MA
 from ._fused_coupled_unrolled import MB as _UNROLLED_MB
 from ._fused_coupled_unrolled import propagate_coupled_6 as _propagate_coupled_6
+from ._fused_linalg import _not_pd, _solve, end_mass_modes
 from ._options import ModelOptions
 from .modal import interval_weights
 from .sections import rod_section
@@ -56,58 +57,6 @@ def available() -> bool:
 
 # ---------------------------------------------------------------------------------------------
 # compiled parts (plain Python below, compiled with numba when it is importable)
-
-def _axial_py(c2k, s2k, omega, om2, m_s, l2, l3, lam, rho_a_l, den):  # pragma: no mutate block (numba)
-    # the rod's axial-force coefficients N / (rho A L^2) (constant, linear, quadratic in x / L)
-    # from rigid-body dynamics at one grid node (cos and sin of the crank angle)
-    s3 = -lam * s2k
-    c3 = np.sqrt(1.0 - s3 * s3)
-    w3 = -l2 * omega * c2k / (l3 * c3)
-    al3 = (l2 * om2 * s2k + l3 * w3**2 * s3) / (l3 * c3)
-    a = -l2 * om2 * c2k - l3 * al3 * s3 - l3 * w3**2 * c3
-    a_ax = -l2 * om2 * c2k
-    a_ay = -l2 * om2 * s2k
-    a_t0 = -a_ax * s3 + a_ay * c3
-    a_t1 = al3 * l3
-    a_a0 = a_ax * c3 + a_ay * s3
-    a_a1 = -(w3**2) * l3
-    f_n = rho_a_l * (0.5 * a_t0 + a_t1 / 3.0)
-    f_e = (-m_s * a + f_n * s3) / c3
-    n1 = rho_a_l * a_a0
-    n2 = 0.5 * rho_a_l * a_a1
-    n0 = f_e - n1 - n2
-    return n0 / den, n1 / den, n2 / den
-
-
-def _screen_py(c2, s2, omega, m_s, l2v, l3v, rho_av, rho_alv, g00, wb0sq, ratio, pw):  # pragma: no mutate block (numba)
-    # the rod's axial force from rigid-body dynamics at every node and its buckling quotient,
-    # as mechanics._link.buckling (first mode's Rayleigh quotient; the worst node's coefficients).
-    # The quotients first, in a loop without branches that vectorises (its divisions and square
-    # root are most of the cost), then the worst node and its coefficients again: the same
-    # operations on the same values, so the same bits as one pass that kept them on the way
-    n_nodes = c2.shape[0]
-    om2 = omega**2
-    quo = np.empty(n_nodes)
-    for n in range(l2v.shape[0]):
-        l2, l3, rho_a_l = l2v[n], l3v[n], rho_alv[n]
-        den = rho_av[n] * l3**2
-        lam = l2 / l3
-        for k in range(n_nodes):
-            p0, p1, p2 = _axial(c2[k], s2[k], omega, om2, m_s, l2, l3, lam, rho_a_l, den)
-            quo[k] = (p0 * g00[0] + p1 * g00[1] + p2 * g00[2]) / wb0sq[n]
-        worst = -1
-        qmin = 0.0
-        nan = False
-        for k in range(n_nodes):
-            if quo[k] != quo[k]:
-                nan = True
-            if worst < 0 or quo[k] < qmin:
-                worst = k
-                qmin = quo[k]
-        pw[n, 0], pw[n, 1], pw[n, 2] = _axial(c2[worst], s2[worst], omega, om2, m_s, l2, l3, lam, rho_a_l, den)
-        ratio[n] = np.nan if nan else max(-qmin, 0.0)
-    return 0
-
 
 def _coupling_at_py(pc, dpc, gm, node, cm, cdm):  # pragma: no mutate block (numba)
     # the coupling matrix C = sum_j p_j G_j of one design at a grid node, and its rate: built once
@@ -141,35 +90,6 @@ def _apply1_py(cm, cdm, q, qd, c, cd):  # pragma: no mutate block (numba)
             accd += cdm[a, b] * q[b] + cm[a, b] * qd[b]
         c[a] = acc
         cd[a] = accd
-
-
-def _solve_py(a, b, x):  # pragma: no mutate block (numba)
-    # Gaussian elimination with partial pivoting of one small system (a is overwritten); a
-    # singular or non-finite system gives non-finite x, masked later as in the reference path
-    m = b.shape[0]
-    for i in range(m):
-        x[i] = b[i]
-    for col in range(m):
-        piv = col
-        best = abs(a[col, col])
-        for r in range(col + 1, m):
-            if abs(a[r, col]) > best:
-                best = abs(a[r, col])
-                piv = r
-        if piv != col:
-            for c in range(m):
-                a[col, c], a[piv, c] = a[piv, c], a[col, c]
-            x[col], x[piv] = x[piv], x[col]
-        for r in range(col + 1, m):
-            f = a[r, col] / a[col, col]
-            for c in range(col, m):
-                a[r, c] -= f * a[col, c]
-            x[r] -= f * x[col]
-    for i in range(m - 1, -1, -1):
-        acc = x[i]
-        for c in range(i + 1, m):
-            acc -= a[i, c] * x[c]
-        x[i] = acc / a[i, i]
 
 
 def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp):  # pragma: no mutate block (numba)
@@ -331,6 +251,7 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
     q0 = np.empty(m)
     qd0 = np.empty(m)
     amat = np.empty((m, m))
+    kmat = np.empty((mb, mb))
     rhs = np.empty(m)
     tmp = np.empty(m)
     zr = np.empty(m)
@@ -360,6 +281,7 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                 ok = False
         qmin = 0.0
         qnan = False
+        worst = 0
         # kinematics, modal loads and axial-force coefficients at every grid node
         for k in range(n_nodes):
             s3 = -lam * s2[k]
@@ -392,12 +314,14 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
             n0 = f_e - n1 - n2
             kn0[k] = n0
             p0, p1, p2 = n0 / den, n1 / den, n2 / den
-            # buckling quotient as in _screen (which runs first only when the model needs `buckles`)
+            # the first bending mode's buckling quotient (mechanics._link.buckling) and the node of
+            # largest compression (the first of equal ones; a NaN is never the worst but at node 0)
             quo = (p0 * g00[0] + p1 * g00[1] + p2 * g00[2]) / wb0sq[n]
             if quo != quo:
                 qnan = True
             if k == 0 or quo < qmin:
                 qmin = quo
+                worst = k
             if n_geo > 0:
                 pc[k, 0] = p0
                 pc[k, 1] = p1
@@ -405,6 +329,14 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
             if rotating:
                 pc[k, n_geo] = -(w3**2)
         bratio[n] = np.nan if qnan else max(-qmin, 0.0)
+        if n_geo > 0:
+            # mechanics._link.buckling: the modal stiffness diag(omega^2) + sum_j p_j G_j at the
+            # instant of largest compression loses definiteness (a Cholesky test, not eigenvalues)
+            for a_ in range(mb):
+                for b_ in range(mb):
+                    kmat[a_, b_] = pc[worst, 0] * gm[0, a_, b_] + pc[worst, 1] * gm[1, a_, b_] + pc[worst, 2] * gm[2, a_, b_]
+                kmat[a_, a_] += wv[n, a_] ** 2
+            buckles[n] = _not_pd(kmat) or bratio[n] >= 1.0
         if has_c:
             # rates as numpy.gradient(edge_order=2) along the grid (mechanics._link.rate)
             for jj in range(ncol):
@@ -536,17 +468,14 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
 # trampolines of mutation testing (docs/testing.md); tests compare this path with the numpy one
 if _numba is not None:
     _njit = _numba.njit(cache=True, error_model="numpy")
-    _axial = _numba.njit(cache=True, error_model="numpy", inline="always")(_axial_py)
-    _screen = _njit(_screen_py)
     _slider_rates = _njit(slider_guide_rates)
     _apply1 = _njit(_apply1_py)
     _coupling_at = _njit(_coupling_at_py)
-    _solve = _njit(_solve_py)
     _start = _njit(_start_py)
     _propagate = _njit(_propagate_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _axial = _screen = _slider_rates = _apply1 = _coupling_at = _solve = _start = _propagate = _kernel = None
+    _slider_rates = _apply1 = _coupling_at = _start = _propagate = _kernel = None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -690,14 +619,12 @@ def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rot
     n = x.shape[0]
     bb = beam.bending_basis(n_el)
     w_b = np.sqrt(bb.eigenvalues[:, None] * (e_mod * inertia / (rho_a * l3**4)))
-    lm = beam.link_matrices(n_el)
     if slider == "elastic":
         mu_s = m_s / rho_a_l
         mu_eff = mu_s / np.sqrt(1.0 - (l2 / l3) ** 2)
-        lam_a, phi_a = beam.axial_modes_with_end_mass(n_el, mu_eff)
-        aload = np.ascontiguousarray(np.einsum("ki,nim->kmn", lm.axial_load, phi_a).transpose(2, 0, 1))
-        end_a = np.ascontiguousarray(phi_a[:, -1, :])
-        mid_a = np.ascontiguousarray((lm.axial_at(0.5) @ phi_a) - 0.5 * phi_a[:, -1, :])
+        # beam.axial_modes_with_end_mass and the modal rows slider_crank takes from it, compiled
+        # per design (numpy's batched LAPACK on 2 x 2 matrices cost more than the kernel's use)
+        lam_a, aload, end_a, mid_a = end_mass_modes(n_el, mu_eff)
         lam_a = lam_a.T
     else:
         ab = beam.axial_basis_fixed(n_el)
@@ -711,17 +638,7 @@ def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rot
 
     g00 = np.ascontiguousarray(bb.geometric[:, 0, 0])
     wb0sq = np.ascontiguousarray(w_b[0] ** 2)
-    if geometric:
-        pw = np.empty((n, 3))  # axial-force coefficients at each design's instant of largest compression
-        _screen(c2, s2, omega, m_s, l2, l3, rho_a, rho_a_l, g00, wb0sq, bratio, pw)
-        # mechanics._link.buckling: the modal stiffness at the worst instant loses definiteness
-        k = np.einsum("nj,jab->nab", pw, bb.geometric)
-        idx = np.arange(bb.geometric.shape[1])
-        k[:, idx, idx] += (w_b**2).T
-        lowest = np.full(n, np.nan)
-        ok = np.isfinite(k).all(axis=(1, 2))
-        lowest[ok] = np.linalg.eigvalsh(k[ok])[:, 0]
-        buckles[:] = (lowest <= 0.0) | (bratio >= 1.0)
+    # the kernel decides buckling itself (its node loop has every node's axial force)
     gm = coupling_stack(bb, geometric, rotating)
     c = np.ascontiguousarray
     _kernel(c2, s2, omega, m_s, grid.h, l2, l3, rho_a, rho_a_l, c(mu_s), c(bb.load), aload, end_a, mid_a,
