@@ -35,6 +35,7 @@ def body():
         a(f"wd{i} = wd[n, {i}]")
         a(f"tz{i} = tz[n, {i}]")
         a(f"om2{i} = om2[n, {i}]")
+        a(f"iwd{i} = 1.0 / wd[n, {i}]")
     for i in range(M):
         a(f"zr{i} = qd0[{i}] - s2r{i} * q0[{i}]")
         a(f"zi{i} = wd{i} * q0[{i}]")
@@ -75,7 +76,7 @@ def body():
         a(T + f"zci{i} = zci")
         a(T + f"pr = zcr - wcr{i}_2 * (a0 + a1) - wcr{i}_3 * a1")
         a(T + f"pi = zci - wci{i}_2 * (a0 + a1) - wci{i}_3 * a1")
-        a(T + f"qq{i} = pi / wd{i}")
+        a(T + f"qq{i} = pi * iwd{i}")
         a(T + f"qv{i} = pr + s2r{i} * qq{i}")
     for r_ in range(MB):
         a(T + "c = 0.0")
@@ -91,7 +92,7 @@ def body():
         c1 = f"c1_{i}" if i < MB else "0.0"
         a(T + f"zr{i} = zcr{i} - wcr{i}_2 * {c1} - wcr{i}_3 * b1")
         a(T + f"zi{i} = zci{i} - wci{i}_2 * {c1} - wci{i}_3 * b1")
-        a(T + f"qq{i} = zi{i} / wd{i}")
+        a(T + f"qq{i} = zi{i} * iwd{i}")
         a(T + f"qv{i} = zr{i} + s2r{i} * qq{i}")
     for r_ in range(MB):
         a(S + "c = 0.0")
@@ -244,7 +245,8 @@ scalar local: no arrays, no index arithmetic, no loops in the step but the sum o
 matrices. The floating-point operations are the general route's, in the same order, so the
 results are the same bits (tests/mechanics/test_fused_coupled_unrolled.py). The axial modes carry
 no coupling: their ``C q`` is the 0.0 the general route's zeroed state holds, kept as a literal
-so that ``w * 0.0`` and ``x - 0.0`` round and sign their zeros as there.
+so that ``w * 0.0`` and ``x - 0.0`` round and sign their zeros as there. The slider-crank's
+step multiplies by the damped frequencies' reciprocals (``iwd``) as its general route does.
 Why: the general step spends instructions on addressing its per-mode arrays; here every operand
 is a fixed register or stack slot (the ~130 weights do not fit the registers, LLVM spills them to
 fixed slots). The kernels run 17-20 % faster (docs/performance.md, "Fused evaluation").

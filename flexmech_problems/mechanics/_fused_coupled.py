@@ -34,8 +34,8 @@ except ImportError:  # pragma: no cover - numba is a declared dependency
 
 # fields of the per-mode weight array: the step's exponential (2), the load weights at the four
 # grid times (4 + 4), the coupling's Hermite weights (4 + 4), -zeta w, the damped frequency,
-# 2 zeta w, w^2
-_ER, _EI, _WLR, _WLI, _WCR, _WCI, _S2R, _WD, _TZ, _OM2, _NW = 0, 1, 2, 6, 10, 14, 18, 19, 20, 21, 22
+# 2 zeta w, w^2, and the damped frequency's reciprocal (propagate_coupled's q = Im z / w_d)
+_ER, _EI, _WLR, _WLI, _WCR, _WCI, _S2R, _WD, _TZ, _OM2, _IWD, _NW = 0, 1, 2, 6, 10, 14, 18, 19, 20, 21, 22, 23
 # fields of the state array: z and the corrector's z (real, imaginary), q, q', the coupling at
 # the step's start and end and their rates
 _ZR, _ZI, _ZCR, _ZCI, _Q, _QD, _C0, _CD0, _C1, _CD1, _NS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10
@@ -92,7 +92,7 @@ def _propagate_coupled_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2,
                 st[i, _ZCI] = zci
                 pr = zcr - w[i, _WCR + 2] * (a0 + a1) - w[i, _WCR + 3] * a1
                 pi = zci - w[i, _WCI + 2] * (a0 + a1) - w[i, _WCI + 3] * a1
-                q = pi / w[i, _WD]
+                q = pi * w[i, _IWD]
                 st[i, _Q] = q
                 st[i, _QD] = pr + w[i, _S2R] * q
             for a in range(mb):
@@ -110,7 +110,7 @@ def _propagate_coupled_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2,
                 zi = st[i, _ZCI] - w[i, _WCI + 2] * st[i, _C1] - w[i, _WCI + 3] * b1
                 st[i, _ZR] = zr
                 st[i, _ZI] = zi
-                q = zi / w[i, _WD]
+                q = zi * w[i, _IWD]
                 st[i, _Q] = q
                 st[i, _QD] = zr + w[i, _S2R] * q
         # the coupling at the step's end from the corrected state: the next step's start
@@ -154,6 +154,7 @@ def _weights_py(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, w):  # pragma: 
         w[i, _WD] = wd[n, i]
         w[i, _TZ] = tz[n, i]
         w[i, _OM2] = om2[n, i]
+        w[i, _IWD] = 1.0 / wd[n, i]
 
 
 def _propagate_coupled_links_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo, mb,

@@ -9,7 +9,8 @@ scalar local: no arrays, no index arithmetic, no loops in the step but the sum o
 matrices. The floating-point operations are the general route's, in the same order, so the
 results are the same bits (tests/mechanics/test_fused_coupled_unrolled.py). The axial modes carry
 no coupling: their ``C q`` is the 0.0 the general route's zeroed state holds, kept as a literal
-so that ``w * 0.0`` and ``x - 0.0`` round and sign their zeros as there.
+so that ``w * 0.0`` and ``x - 0.0`` round and sign their zeros as there. The slider-crank's
+step multiplies by the damped frequencies' reciprocals (``iwd``) as its general route does.
 Why: the general step spends instructions on addressing its per-mode arrays; here every operand
 is a fixed register or stack slot (the ~130 weights do not fit the registers, LLVM spills them to
 fixed slots). The kernels run 17-20 % faster (docs/performance.md, "Fused evaluation").
@@ -56,6 +57,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wd0 = wd[n, 0]
     tz0 = tz[n, 0]
     om20 = om2[n, 0]
+    iwd0 = 1.0 / wd[n, 0]
     er1 = er[n, 1]
     ei1 = ei[n, 1]
     wlr1_0 = wlr[n, 1, 0]
@@ -78,6 +80,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wd1 = wd[n, 1]
     tz1 = tz[n, 1]
     om21 = om2[n, 1]
+    iwd1 = 1.0 / wd[n, 1]
     er2 = er[n, 2]
     ei2 = ei[n, 2]
     wlr2_0 = wlr[n, 2, 0]
@@ -100,6 +103,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wd2 = wd[n, 2]
     tz2 = tz[n, 2]
     om22 = om2[n, 2]
+    iwd2 = 1.0 / wd[n, 2]
     er3 = er[n, 3]
     ei3 = ei[n, 3]
     wlr3_0 = wlr[n, 3, 0]
@@ -122,6 +126,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wd3 = wd[n, 3]
     tz3 = tz[n, 3]
     om23 = om2[n, 3]
+    iwd3 = 1.0 / wd[n, 3]
     er4 = er[n, 4]
     ei4 = ei[n, 4]
     wlr4_0 = wlr[n, 4, 0]
@@ -144,6 +149,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wd4 = wd[n, 4]
     tz4 = tz[n, 4]
     om24 = om2[n, 4]
+    iwd4 = 1.0 / wd[n, 4]
     er5 = er[n, 5]
     ei5 = ei[n, 5]
     wlr5_0 = wlr[n, 5, 0]
@@ -166,6 +172,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wd5 = wd[n, 5]
     tz5 = tz[n, 5]
     om25 = om2[n, 5]
+    iwd5 = 1.0 / wd[n, 5]
     zr0 = qd0[0] - s2r0 * q0[0]
     zi0 = wd0 * q0[0]
     qq0 = q0[0]
@@ -285,7 +292,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             zci0 = zci
             pr = zcr - wcr0_2 * (a0 + a1) - wcr0_3 * a1
             pi = zci - wci0_2 * (a0 + a1) - wci0_3 * a1
-            qq0 = pi / wd0
+            qq0 = pi * iwd0
             qv0 = pr + s2r0 * qq0
             g0_ = load[k - 1, 1]
             g1_ = load[k, 1]
@@ -303,7 +310,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             zci1 = zci
             pr = zcr - wcr1_2 * (a0 + a1) - wcr1_3 * a1
             pi = zci - wci1_2 * (a0 + a1) - wci1_3 * a1
-            qq1 = pi / wd1
+            qq1 = pi * iwd1
             qv1 = pr + s2r1 * qq1
             g0_ = load[k - 1, 2]
             g1_ = load[k, 2]
@@ -321,7 +328,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             zci2 = zci
             pr = zcr - wcr2_2 * (a0 + a1) - wcr2_3 * a1
             pi = zci - wci2_2 * (a0 + a1) - wci2_3 * a1
-            qq2 = pi / wd2
+            qq2 = pi * iwd2
             qv2 = pr + s2r2 * qq2
             g0_ = load[k - 1, 3]
             g1_ = load[k, 3]
@@ -339,7 +346,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             zci3 = zci
             pr = zcr - wcr3_2 * (a0 + a1) - wcr3_3 * a1
             pi = zci - wci3_2 * (a0 + a1) - wci3_3 * a1
-            qq3 = pi / wd3
+            qq3 = pi * iwd3
             qv3 = pr + s2r3 * qq3
             g0_ = load[k - 1, 4]
             g1_ = load[k, 4]
@@ -357,7 +364,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             zci4 = zci
             pr = zcr - wcr4_2 * (a0 + a1) - wcr4_3 * a1
             pi = zci - wci4_2 * (a0 + a1) - wci4_3 * a1
-            qq4 = pi / wd4
+            qq4 = pi * iwd4
             qv4 = pr + s2r4 * qq4
             g0_ = load[k - 1, 5]
             g1_ = load[k, 5]
@@ -375,7 +382,7 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             zci5 = zci
             pr = zcr - wcr5_2 * (a0 + a1) - wcr5_3 * a1
             pi = zci - wci5_2 * (a0 + a1) - wci5_3 * a1
-            qq5 = pi / wd5
+            qq5 = pi * iwd5
             qv5 = pr + s2r5 * qq5
             c = 0.0
             cd = 0.0
@@ -428,32 +435,32 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             b1 = h * cd1_0
             zr0 = zcr0 - wcr0_2 * c1_0 - wcr0_3 * b1
             zi0 = zci0 - wci0_2 * c1_0 - wci0_3 * b1
-            qq0 = zi0 / wd0
+            qq0 = zi0 * iwd0
             qv0 = zr0 + s2r0 * qq0
             b1 = h * cd1_1
             zr1 = zcr1 - wcr1_2 * c1_1 - wcr1_3 * b1
             zi1 = zci1 - wci1_2 * c1_1 - wci1_3 * b1
-            qq1 = zi1 / wd1
+            qq1 = zi1 * iwd1
             qv1 = zr1 + s2r1 * qq1
             b1 = h * cd1_2
             zr2 = zcr2 - wcr2_2 * c1_2 - wcr2_3 * b1
             zi2 = zci2 - wci2_2 * c1_2 - wci2_3 * b1
-            qq2 = zi2 / wd2
+            qq2 = zi2 * iwd2
             qv2 = zr2 + s2r2 * qq2
             b1 = h * cd1_3
             zr3 = zcr3 - wcr3_2 * c1_3 - wcr3_3 * b1
             zi3 = zci3 - wci3_2 * c1_3 - wci3_3 * b1
-            qq3 = zi3 / wd3
+            qq3 = zi3 * iwd3
             qv3 = zr3 + s2r3 * qq3
             b1 = h * 0.0
             zr4 = zcr4 - wcr4_2 * 0.0 - wcr4_3 * b1
             zi4 = zci4 - wci4_2 * 0.0 - wci4_3 * b1
-            qq4 = zi4 / wd4
+            qq4 = zi4 * iwd4
             qv4 = zr4 + s2r4 * qq4
             b1 = h * 0.0
             zr5 = zcr5 - wcr5_2 * 0.0 - wcr5_3 * b1
             zi5 = zci5 - wci5_2 * 0.0 - wci5_3 * b1
-            qq5 = zi5 / wd5
+            qq5 = zi5 * iwd5
             qv5 = zr5 + s2r5 * qq5
         c = 0.0
         cd = 0.0

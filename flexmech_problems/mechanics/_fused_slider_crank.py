@@ -149,6 +149,9 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
     # the requested outputs and returns the peak |q| over every output (NaN if any is NaN).
     # Without coupling, or entry by entry (skipping zero entries) for a design with a non-finite
     # coupling coefficient (masked later); _fused_coupled.propagate_coupled takes the others
+    # The coupled branch multiplies by 1 / w_d where the uncoupled one (the paper preset, pinned
+    # bit for bit) divides: the coupled routes' q = Im z / w_d, twice per mode and step on the
+    # step's dependent chain, is a multiplication in all three (the same bits in each)
     m = q0.shape[0]
     n_out = load.shape[0] - 2
     peak = 0.0
@@ -186,7 +189,7 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
                     zci[i] -= wci[n, i, 0] * a0 + wci[n, i, 1] * a1
                     pr = zcr[i] - wcr[n, i, 2] * (a0 + a1) - wcr[n, i, 3] * a1
                     pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
-                    qk[i] = pi / wd[n, i]
+                    qk[i] = pi * (1.0 / wd[n, i])
                     qdk[i] = pr + s2r[n, i] * qk[i]
                 _coupling_at(pc, dpc, gm, k + 1, cm, cdm)
                 _apply1(cm, cdm, qk, qdk, c1, cd1)
@@ -194,7 +197,7 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
                     b1 = h * cd1[i]
                     zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - wcr[n, i, 3] * b1
                     zi[i] = zci[i] - wci[n, i, 2] * c1[i] - wci[n, i, 3] * b1
-                    qk[i] = zi[i] / wd[n, i]
+                    qk[i] = zi[i] * (1.0 / wd[n, i])
                     qdk[i] = zr[i] + s2r[n, i] * qk[i]
                 _apply1(cm, cdm, qk, qdk, c0, cd0)
             else:
