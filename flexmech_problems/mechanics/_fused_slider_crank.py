@@ -32,7 +32,7 @@ from ._fused_coupled_unrolled import MB as _UNROLLED_MB
 from ._fused_coupled_unrolled import propagate_coupled_6 as _propagate_coupled_6
 from ._fused_linalg import _not_pd, _solve, end_mass_modes
 from ._options import ModelOptions
-from .modal import interval_weights
+from .modal import _HERMITE, _LAGRANGE, interval_weights
 from .sections import rod_section
 from .slider_crank import _prepare, slider_guide_rates
 
@@ -467,18 +467,90 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
     return 0
 
 
+def _cdiv(ar, ai, br, bi):  # pragma: no mutate block (numba)
+    # complex division as numpy's loops do it (Smith's method, scaled by one reciprocal)
+    if abs(br) >= abs(bi):
+        rat = bi / br
+        scl = 1.0 / (br + bi * rat)
+        return (ar + ai * rat) * scl, (ai - ar * rat) * scl
+    rat = br / bi
+    scl = 1.0 / (bi + br * rat)
+    return (ar * rat + ai) * scl, (ai * rat - ar) * scl
+
+
+def _weights_py(w, zeta, h, lag, her, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2):  # pragma: no mutate block (numba)
+    # modal.interval_weights per mode of every design (w (N, m) in rad/s), written in the kernels'
+    # layout: s = -zeta w + i w_d, e = exp(s h), the moments I_p(s h) of modal._moments (forward
+    # recurrence, or the 16-term series below |s h| = 0.5) times h, then their products with the
+    # Lagrange and Hermite bases
+    wfac = np.sqrt(1.0 - zeta * zeta)
+    mr = np.empty(4)
+    mi = np.empty(4)
+    for n in range(w.shape[0]):
+        for i in range(w.shape[1]):
+            om = w[n, i]
+            sr = -zeta * om
+            si = om * wfac
+            xr = sr * h
+            xi = si * h
+            ex = np.exp(xr)
+            e_r = ex * np.cos(xi)
+            e_i = ex * np.sin(xi)
+            if np.hypot(xr, xi) < 0.5:  # as numpy's abs(x) < 0.5
+                for p in range(4):
+                    fact = 6.0 if p == 3 else (2.0 if p == 2 else 1.0)
+                    tr = fact / (1.0 if p == 0 else (2.0 if p == 1 else (6.0 if p == 2 else 24.0)))
+                    ti = 0.0
+                    ar, ai = tr, ti
+                    for k in range(1, 16):
+                        pr_ = tr * xr - ti * xi
+                        pi_ = tr * xi + ti * xr
+                        dv = 1.0 / (k + p + 1.0)
+                        tr, ti = pr_ * dv, pi_ * dv
+                        ar, ai = ar + tr, ai + ti
+                    mr[p], mi[p] = ar, ai
+            else:
+                vr, vi = _cdiv(e_r - 1.0, e_i, xr, xi)
+                mr[0], mi[0] = vr, vi
+                for p in range(1, 4):
+                    vr, vi = _cdiv(p * vr - 1.0, p * vi, xr, xi)
+                    mr[p], mi[p] = vr, vi
+            for p in range(4):
+                mr[p] *= h
+                mi[p] *= h
+            for j in range(4):
+                lr = 0.0
+                li = 0.0
+                hr = 0.0
+                hi = 0.0
+                for p in range(4):
+                    lr += mr[p] * lag[j, p]
+                    li += mi[p] * lag[j, p]
+                    hr += mr[p] * her[j, p]
+                    hi += mi[p] * her[j, p]
+                wlr[n, i, j], wli[n, i, j], wcr[n, i, j], wci[n, i, j] = lr, li, hr, hi
+            er[n, i], ei[n, i] = e_r, e_i
+            s2r[n, i] = -zeta * om
+            wd[n, i] = si
+            tz[n, i] = 2 * zeta * om
+            om2[n, i] = om**2
+    return 0
+
+
 # the functions compiled here carry "# pragma: no mutate block": numba cannot compile the
 # trampolines of mutation testing (docs/testing.md); tests compare this path with the numpy one
 if _numba is not None:
     _njit = _numba.njit(cache=True, error_model="numpy")
     _slider_rates = _njit(slider_guide_rates)
+    _cdiv = _numba.njit(cache=True, error_model="numpy", inline="always")(_cdiv)
+    _weights = _njit(_weights_py)
     _apply1 = _njit(_apply1_py)
     _coupling_at = _njit(_coupling_at_py)
     _start = _njit(_start_py)
     _propagate = _njit(_propagate_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _slider_rates = _apply1 = _coupling_at = _start = _propagate = _kernel = None
+    _slider_rates = _apply1 = _coupling_at = _start = _propagate = _kernel = _weights = None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -496,12 +568,25 @@ def coupling_stack(bb, geometric, rotating):
     return np.ascontiguousarray(np.concatenate(mats)) if mats else np.zeros((0, mb, mb))
 
 
-def propagation_arrays(w_all, zeta, h):
+def propagation_arrays(w_all, zeta, h, compiled=False):
     """The exact modal propagation of :func:`~.modal.interval_weights` over a step ``h`` (s) for
     circular frequencies ``w_all`` (m, N) in rad/s, in the fused kernels' layout: eleven
     contiguous arrays, designs first, real and imaginary parts apart (frequencies, the step's
     exponentials, the load weights at the step's ends and centre, ``-zeta w``, the damped
-    frequencies, ``2 zeta w``, ``w^2``)."""
+    frequencies, ``2 zeta w``, ``w^2``).
+
+    ``compiled`` computes them in one compiled pass per design (:func:`_weights_py`) instead of
+    numpy's: the same formulas, equal to rounding (numpy's complex products and its BLAS
+    matrix product use fused multiply-adds, the compiled pass does not), about a third of the
+    time at batch 1000. The uncoupled models, whose results are pinned bit for bit (the paper
+    preset), keep numpy's."""
+    if compiled and _numba is not None:
+        wt = np.ascontiguousarray(w_all.T, dtype=float)
+        n, m = wt.shape
+        out = [wt] + [np.empty((n, m)) for _ in range(2)] + [np.empty((n, m, 4)) for _ in range(4)] + \
+            [np.empty((n, m)) for _ in range(4)]
+        _weights(wt, float(zeta), float(h), _LAGRANGE, _HERMITE, *out[1:])
+        return tuple(out)
     s, e, wl, wc = interval_weights(w_all, zeta, h)
     c = np.ascontiguousarray
     T = np.transpose
@@ -647,5 +732,6 @@ def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rot
     _kernel(c2, s2, omega, m_s, grid.h, l2, l3, rho_a, rho_a_l, c(mu_s), c(bb.load), aload, end_a, mid_a,
             c(bb.midpoint), c(bb.shortening), c(bb.slope_half), gm, 3 if geometric else 0, rotating,
             slider == "elastic", init == "quasi-static", c(_D0), buckles,
-            *propagation_arrays(w_all, zeta, grid.h), r, start, n_t, tgt, want, cand, trange, floor,
+            *propagation_arrays(w_all, zeta, grid.h, compiled=gm.shape[0] > 0), r, start, n_t, tgt, want, cand,
+            trange, floor,
             g00, wb0sq, err, dratio, bratio, finite, gone)

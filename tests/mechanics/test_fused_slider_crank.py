@@ -137,3 +137,26 @@ def test_coupled_step_is_bit_identical_to_the_entry_by_entry_route():
             assert np.isfinite(outs[1][1]).all() and 0.0 < outs[1][0][0] < 1e6  # a real, bounded run
             for a, b in zip(*outs):
                 np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
+
+
+@pytest.mark.parametrize("zeta", [0.02, 0.0, 0.3])
+def test_compiled_weights_match_interval_weights(zeta):
+    # the coupled models' one-step weights, computed per design in compiled code, against numpy's
+    # modal.interval_weights (the specification, which the uncoupled models keep): the same
+    # formulas, equal to rounding; frequencies on both sides of the series' switch at |s h| = 0.5
+    from flexmech_problems.mechanics._fused_slider_crank import propagation_arrays
+
+    rng = np.random.default_rng(12)
+    w = np.exp(rng.uniform(np.log(1.0), np.log(3e5), (6, 3000)))
+    w[0, :5] = 0.5 / 4e-3 * np.array([1 - 1e-12, 1.0, 1 + 1e-12, 0.999, 1.001])  # |x| = w h around 0.5
+    ref = propagation_arrays(w, zeta, 4e-3)
+    got = propagation_arrays(w, zeta, 4e-3, compiled=True)
+    for j, (a, b) in enumerate(zip(ref, got)):
+        assert b.shape == a.shape and b.flags.c_contiguous
+        # every weight against the largest of its kind for that mode (the weights of one mode sum
+        # to a few terms of similar size, some of them nearly cancelling)
+        scale = np.maximum(np.abs(a).max(axis=-1, keepdims=True) if a.ndim == 3 else np.abs(a), 1e-300)
+        assert (np.abs(b - a) / scale).max() < 1e-14, j
+    # the real parts no complex arithmetic touches are the same bits
+    for j in (0, 7, 8, 9, 10):
+        np.testing.assert_array_equal(got[j], ref[j])
