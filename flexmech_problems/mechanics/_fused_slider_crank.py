@@ -224,6 +224,37 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
     return peak
 
 
+def _buckles_py(pc, g00, wsq, gm, wn, kmat):  # pragma: no mutate block (numba)
+    # mechanics._link.buckling for one design whose axial-force coefficients pc[:, :3] the node
+    # loop has written: whether the modal stiffness diag(omega^2) + sum_j p_j G_j at the instant
+    # of largest compression loses definiteness (a Cholesky test, not eigenvalues; wn the design's
+    # frequencies). That instant is the node loop's: the first node of least quotient
+    # (numerator / wsq), a NaN never but at node 0. A separate function, called only by the
+    # models with geometric stiffness, so that the node loop the paper preset runs is unchanged:
+    # the least numerator gives the least quotient (wsq > 0), and an earlier node can tie with it
+    # only within rounding, where the quotient itself decides
+    nmin = 0.0
+    wk = 0
+    for k in range(pc.shape[0]):
+        num = pc[k, 0] * g00[0] + pc[k, 1] * g00[1] + pc[k, 2] * g00[2]
+        if k == 0 or num < nmin:
+            nmin = num
+            wk = k
+    worst = wk
+    qmin = nmin / wsq
+    for k in range(wk):
+        num = pc[k, 0] * g00[0] + pc[k, 1] * g00[1] + pc[k, 2] * g00[2]
+        if abs(num - nmin) <= 1e-12 * abs(nmin) and num / wsq == qmin:
+            worst = k
+            break
+    mb = kmat.shape[0]
+    for a in range(mb):
+        for b in range(mb):
+            kmat[a, b] = pc[worst, 0] * gm[0, a, b] + pc[worst, 1] * gm[1, a, b] + pc[worst, 2] * gm[2, a, b]
+        kmat[a, a] += wn[a] ** 2
+    return _not_pd(kmat)
+
+
 def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, aload, end_a, mid_a,
                bmid, shorten, slope, gm, n_geo, rotating, elastic, quasi, d0, buckles, wv,
                er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, r, start, n_t, tgt, want, cand, trange,
@@ -284,7 +315,6 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                 ok = False
         qmin = 0.0
         qnan = False
-        worst = 0
         # kinematics, modal loads and axial-force coefficients at every grid node
         for k in range(n_nodes):
             s3 = -lam * s2[k]
@@ -317,14 +347,12 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
             n0 = f_e - n1 - n2
             kn0[k] = n0
             p0, p1, p2 = n0 / den, n1 / den, n2 / den
-            # the first bending mode's buckling quotient (mechanics._link.buckling) and the node of
-            # largest compression (the first of equal ones; a NaN is never the worst but at node 0)
+            # the first bending mode's buckling quotient (mechanics._link.buckling)
             quo = (p0 * g00[0] + p1 * g00[1] + p2 * g00[2]) / wb0sq[n]
             if quo != quo:
                 qnan = True
             if k == 0 or quo < qmin:
                 qmin = quo
-                worst = k
             if n_geo > 0:
                 pc[k, 0] = p0
                 pc[k, 1] = p1
@@ -333,13 +361,7 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                 pc[k, n_geo] = -(w3**2)
         bratio[n] = np.nan if qnan else max(-qmin, 0.0)
         if n_geo > 0:
-            # mechanics._link.buckling: the modal stiffness diag(omega^2) + sum_j p_j G_j at the
-            # instant of largest compression loses definiteness (a Cholesky test, not eigenvalues)
-            for a_ in range(mb):
-                for b_ in range(mb):
-                    kmat[a_, b_] = pc[worst, 0] * gm[0, a_, b_] + pc[worst, 1] * gm[1, a_, b_] + pc[worst, 2] * gm[2, a_, b_]
-                kmat[a_, a_] += wv[n, a_] ** 2
-            buckles[n] = _not_pd(kmat) or bratio[n] >= 1.0
+            buckles[n] = _buckles(pc, g00, wb0sq[n], gm, wv[n], kmat) or bratio[n] >= 1.0
         if has_c:
             # rates as numpy.gradient(edge_order=2) along the grid (mechanics._link.rate)
             for jj in range(ncol):
@@ -548,9 +570,10 @@ if _numba is not None:
     _coupling_at = _njit(_coupling_at_py)
     _start = _njit(_start_py)
     _propagate = _njit(_propagate_py)
+    _buckles = _njit(_buckles_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _slider_rates = _apply1 = _coupling_at = _start = _propagate = _kernel = _weights = None
+    _slider_rates = _apply1 = _coupling_at = _start = _propagate = _kernel = _weights = _buckles = None
 
 
 # ---------------------------------------------------------------------------------------------
