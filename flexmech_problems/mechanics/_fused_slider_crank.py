@@ -466,26 +466,40 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                 dmax = ad
         dratio[n] = np.nan if dnan else dmax / l3
         finite[n] = ok and nf == 0.0 and np.isfinite(dratio[n])
-        # Eq. 24, as synthesis.error.normalized_rms
-        for j in range(3):
-            if not want[j]:
-                continue
-            if cand:
-                # a series with a NaN belongs to a design masked as not finite: its error is unused
-                hi = ser[j, 0]
-                lo = ser[j, 0]
-                for o in range(1, n_t):
-                    hi = max(hi, ser[j, o])
-                    lo = min(lo, ser[j, o])
-                rng = hi - lo
-            else:
-                rng = trange[j]
-            rng = np.nan if rng != rng else max(rng, floor[j])
-            acc2 = 0.0
-            for o in range(n_t):
-                d = (ser[j, o] - tgt[j, o]) / rng
-                acc2 += d * d
-            err[n, j] = np.sqrt(acc2 / n_t)
+        # Eq. 24, as synthesis.error.normalized_rms, the three series in one pass: three
+        # independent sums, each in the reference's order, whose dependent chains overlap
+        if cand:
+            # a series with a NaN belongs to a design masked as not finite: its error is unused
+            hi0 = lo0 = ser[0, 0]
+            hi1 = lo1 = ser[1, 0]
+            hi2 = lo2 = ser[2, 0]
+            for o in range(1, n_t):
+                hi0 = max(hi0, ser[0, o])
+                lo0 = min(lo0, ser[0, o])
+                hi1 = max(hi1, ser[1, o])
+                lo1 = min(lo1, ser[1, o])
+                hi2 = max(hi2, ser[2, o])
+                lo2 = min(lo2, ser[2, o])
+            rg0, rg1, rg2 = hi0 - lo0, hi1 - lo1, hi2 - lo2
+        else:
+            rg0, rg1, rg2 = trange[0], trange[1], trange[2]
+        rg0 = np.nan if rg0 != rg0 else max(rg0, floor[0])
+        rg1 = np.nan if rg1 != rg1 else max(rg1, floor[1])
+        rg2 = np.nan if rg2 != rg2 else max(rg2, floor[2])
+        s0 = 0.0
+        s1 = 0.0
+        s2_ = 0.0
+        for o in range(n_t):
+            d = (ser[0, o] - tgt[0, o]) / rg0
+            s0 += d * d
+            d = (ser[1, o] - tgt[1, o]) / rg1
+            s1 += d * d
+            d = (ser[2, o] - tgt[2, o]) / rg2
+            s2_ += d * d
+        # a column no target asked for holds a value nobody reads
+        err[n, 0] = np.sqrt(s0 / n_t)
+        err[n, 1] = np.sqrt(s1 / n_t)
+        err[n, 2] = np.sqrt(s2_ / n_t)
     return 0
 
 
