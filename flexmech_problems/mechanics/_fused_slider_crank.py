@@ -362,6 +362,10 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
         bratio[n] = np.nan if qnan else max(-qmin, 0.0)
         if n_geo > 0:
             buckles[n] = _buckles(pc, g00, wb0sq[n], gm, wv[n], kmat) or bratio[n] >= 1.0
+        # whether a coefficient or a rate is not finite, from the rates alone: every coefficient
+        # enters a rate with weight +-1 / 2h, so a non-finite one makes one non-finite (inf - x,
+        # inf - inf, NaN); d - d is 0 for a finite d and NaN otherwise (no branch in the loop)
+        odd = False
         if has_c:
             # rates as numpy.gradient(edge_order=2) along the grid (mechanics._link.rate)
             for jj in range(ncol):
@@ -369,19 +373,27 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                     for k in range(n_nodes):
                         pc[k, jj] = 0.0
                 for k in range(1, n_nodes - 1):
-                    dpc[k, jj] = (pc[k + 1, jj] - pc[k - 1, jj]) / two_h
-                dpc[0, jj] = -1.5 / h * pc[0, jj] + 2.0 / h * pc[1, jj] + -0.5 / h * pc[2, jj]
-                dpc[n_nodes - 1, jj] = (0.5 / h * pc[n_nodes - 3, jj] + -2.0 / h * pc[n_nodes - 2, jj]
-                                        + 1.5 / h * pc[n_nodes - 1, jj])
+                    d = (pc[k + 1, jj] - pc[k - 1, jj]) / two_h
+                    dpc[k, jj] = d
+                    odd = odd | ((d - d) != 0.0)
+                d = -1.5 / h * pc[0, jj] + 2.0 / h * pc[1, jj] + -0.5 / h * pc[2, jj]
+                dpc[0, jj] = d
+                odd = odd | ((d - d) != 0.0)
+                d = (0.5 / h * pc[n_nodes - 3, jj] + -2.0 / h * pc[n_nodes - 2, jj]
+                     + 1.5 / h * pc[n_nodes - 1, jj])
+                dpc[n_nodes - 1, jj] = d
+                odd = odd | ((d - d) != 0.0)
         for attempt in range(2):
             _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
             # the coupled step in one function when every coefficient is finite: the same bits as
-            # the entry-by-entry route, which skips zero entries (p * 0 is NaN for p = inf)
-            flat = has_c
-            for k in range(n_nodes if has_c else 0):
-                for jj in range(ncol):
-                    if not (np.isfinite(pc[k, jj]) and np.isfinite(dpc[k, jj])):
-                        flat = False
+            # the entry-by-entry route, which skips zero entries (p * 0 is NaN for p = inf); the
+            # rerun (geometric coefficients zeroed) tests them again
+            flat = has_c and not odd
+            if attempt == 1:
+                for k in range(n_nodes if has_c else 0):
+                    for jj in range(ncol):
+                        if not (np.isfinite(pc[k, jj]) and np.isfinite(dpc[k, jj])):
+                            flat = False
             if flat and mb == _UNROLLED_MB and ma == _UNROLLED_MA:
                 # the default 2 elements: the same step unrolled into scalar locals (same bits)
                 peak = _propagate_coupled_6(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, mb,
