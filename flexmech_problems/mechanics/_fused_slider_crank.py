@@ -515,15 +515,21 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
     return 0
 
 
-def _cdiv(ar, ai, br, bi):  # pragma: no mutate block (numba)
-    # complex division as numpy's loops do it (Smith's method, scaled by one reciprocal)
+def _cdiv(ar, ai, big_r, rat, scl):  # pragma: no mutate block (numba)
+    # complex division by b as numpy's loops do it (Smith's method, scaled by one reciprocal);
+    # rat and scl depend on b alone (see _cdiv_of), so a run of divisions by one b shares them
+    if big_r:
+        return (ar + ai * rat) * scl, (ai - ar * rat) * scl
+    return (ar * rat + ai) * scl, (ai * rat - ar) * scl
+
+
+def _cdiv_of(br, bi):  # pragma: no mutate block (numba)
+    # the divisor's part of _cdiv: which component is larger, their ratio, the scale
     if abs(br) >= abs(bi):
         rat = bi / br
-        scl = 1.0 / (br + bi * rat)
-        return (ar + ai * rat) * scl, (ai - ar * rat) * scl
+        return True, rat, 1.0 / (br + bi * rat)
     rat = br / bi
-    scl = 1.0 / (bi + br * rat)
-    return (ar * rat + ai) * scl, (ai * rat - ar) * scl
+    return False, rat, 1.0 / (bi + br * rat)
 
 
 def _weights_py(w, zeta, h, lag, her, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2):  # pragma: no mutate block (numba)
@@ -544,7 +550,7 @@ def _weights_py(w, zeta, h, lag, her, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, o
             ex = np.exp(xr)
             e_r = ex * np.cos(xi)
             e_i = ex * np.sin(xi)
-            if np.hypot(xr, xi) < 0.5:  # as numpy's abs(x) < 0.5
+            if xr * xr + xi * xi < 0.25:  # numpy: abs(x) < 0.5 (they may differ within rounding of 0.5)
                 for p in range(4):
                     fact = 6.0 if p == 3 else (2.0 if p == 2 else 1.0)
                     tr = fact / (1.0 if p == 0 else (2.0 if p == 1 else (6.0 if p == 2 else 24.0)))
@@ -558,10 +564,11 @@ def _weights_py(w, zeta, h, lag, her, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, o
                         ar, ai = ar + tr, ai + ti
                     mr[p], mi[p] = ar, ai
             else:
-                vr, vi = _cdiv(e_r - 1.0, e_i, xr, xi)
+                big_r, rat, scl = _cdiv_of(xr, xi)
+                vr, vi = _cdiv(e_r - 1.0, e_i, big_r, rat, scl)
                 mr[0], mi[0] = vr, vi
                 for p in range(1, 4):
-                    vr, vi = _cdiv(p * vr - 1.0, p * vi, xr, xi)
+                    vr, vi = _cdiv(p * vr - 1.0, p * vi, big_r, rat, scl)
                     mr[p], mi[p] = vr, vi
             for p in range(4):
                 mr[p] *= h
@@ -591,6 +598,7 @@ if _numba is not None:
     _njit = _numba.njit(cache=True, error_model="numpy")
     _slider_rates = _njit(slider_guide_rates)
     _cdiv = _numba.njit(cache=True, error_model="numpy", inline="always")(_cdiv)
+    _cdiv_of = _numba.njit(cache=True, error_model="numpy", inline="always")(_cdiv_of)
     _weights = _njit(_weights_py)
     _apply1 = _njit(_apply1_py)
     _coupling_at = _njit(_coupling_at_py)
