@@ -31,6 +31,10 @@ def body():
             a(f"wli{i}_{j} = wli[n, {i}, {j}]")
             a(f"wcr{i}_{j} = wcr[n, {i}, {j}]")
             a(f"wci{i}_{j} = wci[n, {i}, {j}]")
+        for part in ("wcr", "wci") if i < MB else ():
+            a(f"{part}{i}_1h = {part}{i}_1 * h")
+            a(f"{part}{i}_3h = {part}{i}_3 * h")
+            a(f"{part}{i}_23h = ({part}{i}_2 + {part}{i}_3) * h")
         a(f"s2r{i} = s2r[n, {i}]")
         a(f"wd{i} = wd[n, {i}]")
         a(f"tz{i} = tz[n, {i}]")
@@ -66,16 +70,26 @@ def body():
         a(T + f"g3_ = load[k + 2, {i}]")
         a(T + f"dr = wlr{i}_0 * g0_ + wlr{i}_1 * g1_ + wlr{i}_2 * g2_ + wlr{i}_3 * g3_")
         a(T + f"di = wli{i}_0 * g0_ + wli{i}_1 * g1_ + wli{i}_2 * g2_ + wli{i}_3 * g3_")
-        a(T + (f"a0 = c0_{i}" if i < MB else "a0 = 0.0"))
-        a(T + (f"a1 = h * cd0_{i}" if i < MB else "a1 = h * 0.0"))
-        a(T + f"zcr = er{i} * zr{i} - ei{i} * zi{i} + dr")
-        a(T + f"zci = er{i} * zi{i} + ei{i} * zr{i} + di")
-        a(T + f"zcr -= wcr{i}_0 * a0 + wcr{i}_1 * a1")
-        a(T + f"zci -= wci{i}_0 * a0 + wci{i}_1 * a1")
-        a(T + f"zcr{i} = zcr")
-        a(T + f"zci{i} = zci")
-        a(T + f"pr = zcr - wcr{i}_2 * (a0 + a1) - wcr{i}_3 * a1")
-        a(T + f"pi = zci - wci{i}_2 * (a0 + a1) - wci{i}_3 * a1")
+        if i < MB:
+            a(T + f"zcr = er{i} * zr{i} - ei{i} * zi{i} + dr")
+            a(T + f"zci = er{i} * zi{i} + ei{i} * zr{i} + di")
+            a(T + f"zcr -= wcr{i}_0 * c0_{i} + wcr{i}_1h * cd0_{i}")
+            a(T + f"zci -= wci{i}_0 * c0_{i} + wci{i}_1h * cd0_{i}")
+            a(T + f"zcr{i} = zcr")
+            a(T + f"zci{i} = zci")
+            a(T + f"pr = zcr - wcr{i}_2 * c0_{i} - wcr{i}_23h * cd0_{i}")
+            a(T + f"pi = zci - wci{i}_2 * c0_{i} - wci{i}_23h * cd0_{i}")
+        else:  # the axial modes' zero coupling in the general route's form for them
+            a(T + "a0 = 0.0")
+            a(T + "a1 = h * 0.0")
+            a(T + f"zcr = er{i} * zr{i} - ei{i} * zi{i} + dr")
+            a(T + f"zci = er{i} * zi{i} + ei{i} * zr{i} + di")
+            a(T + f"zcr -= wcr{i}_0 * a0 + wcr{i}_1 * a1")
+            a(T + f"zci -= wci{i}_0 * a0 + wci{i}_1 * a1")
+            a(T + f"zcr{i} = zcr")
+            a(T + f"zci{i} = zci")
+            a(T + f"pr = zcr - wcr{i}_2 * (a0 + a1) - wcr{i}_3 * a1")
+            a(T + f"pi = zci - wci{i}_2 * (a0 + a1) - wci{i}_3 * a1")
         a(T + f"qq{i} = pi * iwd{i}")
         a(T + f"qv{i} = pr + s2r{i} * qq{i}")
     for r_ in range(MB):
@@ -88,10 +102,13 @@ def body():
         a(T + f"c1_{r_} = c")
         a(T + f"cd1_{r_} = cd")
     for i in range(M):
-        a(T + (f"b1 = h * cd1_{i}" if i < MB else "b1 = h * 0.0"))
-        c1 = f"c1_{i}" if i < MB else "0.0"
-        a(T + f"zr{i} = zcr{i} - wcr{i}_2 * {c1} - wcr{i}_3 * b1")
-        a(T + f"zi{i} = zci{i} - wci{i}_2 * {c1} - wci{i}_3 * b1")
+        if i < MB:
+            a(T + f"zr{i} = zcr{i} - wcr{i}_2 * c1_{i} - wcr{i}_3h * cd1_{i}")
+            a(T + f"zi{i} = zci{i} - wci{i}_2 * c1_{i} - wci{i}_3h * cd1_{i}")
+        else:
+            a(T + "b1 = h * 0.0")
+            a(T + f"zr{i} = zcr{i} - wcr{i}_2 * 0.0 - wcr{i}_3 * b1")
+            a(T + f"zi{i} = zci{i} - wci{i}_2 * 0.0 - wci{i}_3 * b1")
         a(T + f"qq{i} = zi{i} * iwd{i}")
         a(T + f"qv{i} = zr{i} + s2r{i} * qq{i}")
     for r_ in range(MB):
@@ -246,7 +263,10 @@ matrices. The floating-point operations are the general route's, in the same ord
 results are the same bits (tests/mechanics/test_fused_coupled_unrolled.py). The axial modes carry
 no coupling: their ``C q`` is the 0.0 the general route's zeroed state holds, kept as a literal
 so that ``w * 0.0`` and ``x - 0.0`` round and sign their zeros as there. The slider-crank's
-step multiplies by the damped frequencies' reciprocals (``iwd``) as its general route does.
+step multiplies by the damped frequencies' reciprocals (``iwd``) and, on the bending modes, takes
+the Hermite weights of the coupling's rates already times h (``wcr1h``, ``wcr3h``, ``wcr23h``), as
+its general route does (the axial modes keep the zero rate times h: the weights' form there
+measured 6 % slower).
 Why: the general step spends instructions on addressing its per-mode arrays; here every operand
 is a fixed register or stack slot (the ~130 weights do not fit the registers, LLVM spills them to
 fixed slots). The kernels run 17-20 % faster (docs/performance.md, "Fused evaluation").

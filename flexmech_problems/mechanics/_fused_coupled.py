@@ -34,8 +34,12 @@ except ImportError:  # pragma: no cover - numba is a declared dependency
 
 # fields of the per-mode weight array: the step's exponential (2), the load weights at the four
 # grid times (4 + 4), the coupling's Hermite weights (4 + 4), -zeta w, the damped frequency,
-# 2 zeta w, w^2, and the damped frequency's reciprocal (propagate_coupled's q = Im z / w_d)
-_ER, _EI, _WLR, _WLI, _WCR, _WCI, _S2R, _WD, _TZ, _OM2, _IWD, _NW = 0, 1, 2, 6, 10, 14, 18, 19, 20, 21, 22, 23
+# 2 zeta w, w^2, and for propagate_coupled the damped frequency's reciprocal (q = Im z / w_d) and
+# the coupling's Hermite weights that multiply a rate, times h (real, imaginary): h w_1, h w_3 and
+# h (w_2 + w_3), the weight of h c'(0) in the predictor's c(0) + h c'(0) (bending modes; the
+# axial modes, which no coupling reaches, multiply their zero rate by h)
+_ER, _EI, _WLR, _WLI, _WCR, _WCI, _S2R, _WD, _TZ, _OM2, _IWD = 0, 1, 2, 6, 10, 14, 18, 19, 20, 21, 22
+_W1H, _W3H, _W23H, _NW = 23, 25, 27, 29
 # fields of the state array: z and the corrector's z (real, imaginary), q, q', the coupling at
 # the step's start and end and their rates
 _ZR, _ZI, _ZCR, _ZCI, _Q, _QD, _C0, _CD0, _C1, _CD1, _NS = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10
@@ -49,7 +53,7 @@ def _propagate_coupled_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2,
     n_out = load.shape[0] - 2
     ne = mb * mb
     w = np.empty((m, _NW))
-    _weights(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, w)
+    _weights(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, h, w)
     st = np.zeros((m, _NS))  # the coupling is zero on the axial modes (offset mb and up)
     cc = np.empty((ne, 2))  # C and C' at the step's end node, transposed and flat (cc[b * mb + a] is C[a, b])
     for i in range(m):
@@ -83,15 +87,24 @@ def _propagate_coupled_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2,
                 zr = st[i, _ZR]
                 zi = st[i, _ZI]
                 a0 = st[i, _C0]
-                a1 = h * st[i, _CD0]
                 zcr = w[i, _ER] * zr - w[i, _EI] * zi + dr
                 zci = w[i, _ER] * zi + w[i, _EI] * zr + di
-                zcr -= w[i, _WCR] * a0 + w[i, _WCR + 1] * a1
-                zci -= w[i, _WCI] * a0 + w[i, _WCI + 1] * a1
+                if i < mb:
+                    cd = st[i, _CD0]
+                    zcr -= w[i, _WCR] * a0 + w[i, _W1H] * cd
+                    zci -= w[i, _WCI] * a0 + w[i, _W1H + 1] * cd
+                    pr = zcr - w[i, _WCR + 2] * a0 - w[i, _W23H] * cd
+                    pi = zci - w[i, _WCI + 2] * a0 - w[i, _W23H + 1] * cd
+                else:
+                    # an axial mode: its coupling is the zeroed state's 0.0, in the form the
+                    # unrolled route measured fastest for it (the rate times h, not the weights)
+                    a1 = h * st[i, _CD0]
+                    zcr -= w[i, _WCR] * a0 + w[i, _WCR + 1] * a1
+                    zci -= w[i, _WCI] * a0 + w[i, _WCI + 1] * a1
+                    pr = zcr - w[i, _WCR + 2] * (a0 + a1) - w[i, _WCR + 3] * a1
+                    pi = zci - w[i, _WCI + 2] * (a0 + a1) - w[i, _WCI + 3] * a1
                 st[i, _ZCR] = zcr
                 st[i, _ZCI] = zci
-                pr = zcr - w[i, _WCR + 2] * (a0 + a1) - w[i, _WCR + 3] * a1
-                pi = zci - w[i, _WCI + 2] * (a0 + a1) - w[i, _WCI + 3] * a1
                 q = pi * w[i, _IWD]
                 st[i, _Q] = q
                 st[i, _QD] = pr + w[i, _S2R] * q
@@ -105,9 +118,13 @@ def _propagate_coupled_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2,
                 st[a, _CD1] = cd
             # correct with the predicted end's coupling
             for i in range(m):
-                b1 = h * st[i, _CD1]
-                zr = st[i, _ZCR] - w[i, _WCR + 2] * st[i, _C1] - w[i, _WCR + 3] * b1
-                zi = st[i, _ZCI] - w[i, _WCI + 2] * st[i, _C1] - w[i, _WCI + 3] * b1
+                if i < mb:
+                    zr = st[i, _ZCR] - w[i, _WCR + 2] * st[i, _C1] - w[i, _W3H] * st[i, _CD1]
+                    zi = st[i, _ZCI] - w[i, _WCI + 2] * st[i, _C1] - w[i, _W3H + 1] * st[i, _CD1]
+                else:
+                    b1 = h * st[i, _CD1]
+                    zr = st[i, _ZCR] - w[i, _WCR + 2] * st[i, _C1] - w[i, _WCR + 3] * b1
+                    zi = st[i, _ZCI] - w[i, _WCI + 2] * st[i, _C1] - w[i, _WCI + 3] * b1
                 st[i, _ZR] = zr
                 st[i, _ZI] = zi
                 q = zi * w[i, _IWD]
@@ -140,8 +157,8 @@ def _propagate_coupled_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2,
     return peak
 
 
-def _weights_py(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, w):  # pragma: no mutate block (numba)
-    # design n's per-mode weights into the local array w (fields _ER ... _OM2)
+def _weights_py(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, h, w):  # pragma: no mutate block (numba)
+    # design n's per-mode weights into the local array w (fields _ER ... _W23H)
     for i in range(w.shape[0]):
         w[i, _ER] = er[n, i]
         w[i, _EI] = ei[n, i]
@@ -155,6 +172,12 @@ def _weights_py(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, w):  # pragma: 
         w[i, _TZ] = tz[n, i]
         w[i, _OM2] = om2[n, i]
         w[i, _IWD] = 1.0 / wd[n, i]
+        w[i, _W1H] = wcr[n, i, 1] * h
+        w[i, _W1H + 1] = wci[n, i, 1] * h
+        w[i, _W3H] = wcr[n, i, 3] * h
+        w[i, _W3H + 1] = wci[n, i, 3] * h
+        w[i, _W23H] = (wcr[n, i, 2] + wcr[n, i, 3]) * h
+        w[i, _W23H + 1] = (wci[n, i, 2] + wci[n, i, 3]) * h
 
 
 def _propagate_coupled_links_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, n_geo, mb,
@@ -167,7 +190,7 @@ def _propagate_coupled_links_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz
     ne = mb * mb
     rot = gt.shape[0] > n_geo
     w = np.empty((m, _NW))
-    _weights(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, w)
+    _weights(n, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, h, w)
     st = np.zeros((m, _NS))  # the coupling is zero on the axial modes (offset 2 mb and up)
     # per link (columns 2 lk, 2 lk + 1) C and C' at the step's end node, transposed and flat
     cc = np.empty((ne, 4))

@@ -10,7 +10,10 @@ matrices. The floating-point operations are the general route's, in the same ord
 results are the same bits (tests/mechanics/test_fused_coupled_unrolled.py). The axial modes carry
 no coupling: their ``C q`` is the 0.0 the general route's zeroed state holds, kept as a literal
 so that ``w * 0.0`` and ``x - 0.0`` round and sign their zeros as there. The slider-crank's
-step multiplies by the damped frequencies' reciprocals (``iwd``) as its general route does.
+step multiplies by the damped frequencies' reciprocals (``iwd``) and, on the bending modes, takes
+the Hermite weights of the coupling's rates already times h (``wcr1h``, ``wcr3h``, ``wcr23h``), as
+its general route does (the axial modes keep the zero rate times h: the weights' form there
+measured 6 % slower).
 Why: the general step spends instructions on addressing its per-mode arrays; here every operand
 is a fixed register or stack slot (the ~130 weights do not fit the registers, LLVM spills them to
 fixed slots). The kernels run 17-20 % faster (docs/performance.md, "Fused evaluation").
@@ -53,6 +56,12 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wli0_3 = wli[n, 0, 3]
     wcr0_3 = wcr[n, 0, 3]
     wci0_3 = wci[n, 0, 3]
+    wcr0_1h = wcr0_1 * h
+    wcr0_3h = wcr0_3 * h
+    wcr0_23h = (wcr0_2 + wcr0_3) * h
+    wci0_1h = wci0_1 * h
+    wci0_3h = wci0_3 * h
+    wci0_23h = (wci0_2 + wci0_3) * h
     s2r0 = s2r[n, 0]
     wd0 = wd[n, 0]
     tz0 = tz[n, 0]
@@ -76,6 +85,12 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wli1_3 = wli[n, 1, 3]
     wcr1_3 = wcr[n, 1, 3]
     wci1_3 = wci[n, 1, 3]
+    wcr1_1h = wcr1_1 * h
+    wcr1_3h = wcr1_3 * h
+    wcr1_23h = (wcr1_2 + wcr1_3) * h
+    wci1_1h = wci1_1 * h
+    wci1_3h = wci1_3 * h
+    wci1_23h = (wci1_2 + wci1_3) * h
     s2r1 = s2r[n, 1]
     wd1 = wd[n, 1]
     tz1 = tz[n, 1]
@@ -99,6 +114,12 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wli2_3 = wli[n, 2, 3]
     wcr2_3 = wcr[n, 2, 3]
     wci2_3 = wci[n, 2, 3]
+    wcr2_1h = wcr2_1 * h
+    wcr2_3h = wcr2_3 * h
+    wcr2_23h = (wcr2_2 + wcr2_3) * h
+    wci2_1h = wci2_1 * h
+    wci2_3h = wci2_3 * h
+    wci2_23h = (wci2_2 + wci2_3) * h
     s2r2 = s2r[n, 2]
     wd2 = wd[n, 2]
     tz2 = tz[n, 2]
@@ -122,6 +143,12 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
     wli3_3 = wli[n, 3, 3]
     wcr3_3 = wcr[n, 3, 3]
     wci3_3 = wci[n, 3, 3]
+    wcr3_1h = wcr3_1 * h
+    wcr3_3h = wcr3_3 * h
+    wcr3_23h = (wcr3_2 + wcr3_3) * h
+    wci3_1h = wci3_1 * h
+    wci3_3h = wci3_3 * h
+    wci3_23h = (wci3_2 + wci3_3) * h
     s2r3 = s2r[n, 3]
     wd3 = wd[n, 3]
     tz3 = tz[n, 3]
@@ -282,16 +309,14 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             g3_ = load[k + 2, 0]
             dr = wlr0_0 * g0_ + wlr0_1 * g1_ + wlr0_2 * g2_ + wlr0_3 * g3_
             di = wli0_0 * g0_ + wli0_1 * g1_ + wli0_2 * g2_ + wli0_3 * g3_
-            a0 = c0_0
-            a1 = h * cd0_0
             zcr = er0 * zr0 - ei0 * zi0 + dr
             zci = er0 * zi0 + ei0 * zr0 + di
-            zcr -= wcr0_0 * a0 + wcr0_1 * a1
-            zci -= wci0_0 * a0 + wci0_1 * a1
+            zcr -= wcr0_0 * c0_0 + wcr0_1h * cd0_0
+            zci -= wci0_0 * c0_0 + wci0_1h * cd0_0
             zcr0 = zcr
             zci0 = zci
-            pr = zcr - wcr0_2 * (a0 + a1) - wcr0_3 * a1
-            pi = zci - wci0_2 * (a0 + a1) - wci0_3 * a1
+            pr = zcr - wcr0_2 * c0_0 - wcr0_23h * cd0_0
+            pi = zci - wci0_2 * c0_0 - wci0_23h * cd0_0
             qq0 = pi * iwd0
             qv0 = pr + s2r0 * qq0
             g0_ = load[k - 1, 1]
@@ -300,16 +325,14 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             g3_ = load[k + 2, 1]
             dr = wlr1_0 * g0_ + wlr1_1 * g1_ + wlr1_2 * g2_ + wlr1_3 * g3_
             di = wli1_0 * g0_ + wli1_1 * g1_ + wli1_2 * g2_ + wli1_3 * g3_
-            a0 = c0_1
-            a1 = h * cd0_1
             zcr = er1 * zr1 - ei1 * zi1 + dr
             zci = er1 * zi1 + ei1 * zr1 + di
-            zcr -= wcr1_0 * a0 + wcr1_1 * a1
-            zci -= wci1_0 * a0 + wci1_1 * a1
+            zcr -= wcr1_0 * c0_1 + wcr1_1h * cd0_1
+            zci -= wci1_0 * c0_1 + wci1_1h * cd0_1
             zcr1 = zcr
             zci1 = zci
-            pr = zcr - wcr1_2 * (a0 + a1) - wcr1_3 * a1
-            pi = zci - wci1_2 * (a0 + a1) - wci1_3 * a1
+            pr = zcr - wcr1_2 * c0_1 - wcr1_23h * cd0_1
+            pi = zci - wci1_2 * c0_1 - wci1_23h * cd0_1
             qq1 = pi * iwd1
             qv1 = pr + s2r1 * qq1
             g0_ = load[k - 1, 2]
@@ -318,16 +341,14 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             g3_ = load[k + 2, 2]
             dr = wlr2_0 * g0_ + wlr2_1 * g1_ + wlr2_2 * g2_ + wlr2_3 * g3_
             di = wli2_0 * g0_ + wli2_1 * g1_ + wli2_2 * g2_ + wli2_3 * g3_
-            a0 = c0_2
-            a1 = h * cd0_2
             zcr = er2 * zr2 - ei2 * zi2 + dr
             zci = er2 * zi2 + ei2 * zr2 + di
-            zcr -= wcr2_0 * a0 + wcr2_1 * a1
-            zci -= wci2_0 * a0 + wci2_1 * a1
+            zcr -= wcr2_0 * c0_2 + wcr2_1h * cd0_2
+            zci -= wci2_0 * c0_2 + wci2_1h * cd0_2
             zcr2 = zcr
             zci2 = zci
-            pr = zcr - wcr2_2 * (a0 + a1) - wcr2_3 * a1
-            pi = zci - wci2_2 * (a0 + a1) - wci2_3 * a1
+            pr = zcr - wcr2_2 * c0_2 - wcr2_23h * cd0_2
+            pi = zci - wci2_2 * c0_2 - wci2_23h * cd0_2
             qq2 = pi * iwd2
             qv2 = pr + s2r2 * qq2
             g0_ = load[k - 1, 3]
@@ -336,16 +357,14 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             g3_ = load[k + 2, 3]
             dr = wlr3_0 * g0_ + wlr3_1 * g1_ + wlr3_2 * g2_ + wlr3_3 * g3_
             di = wli3_0 * g0_ + wli3_1 * g1_ + wli3_2 * g2_ + wli3_3 * g3_
-            a0 = c0_3
-            a1 = h * cd0_3
             zcr = er3 * zr3 - ei3 * zi3 + dr
             zci = er3 * zi3 + ei3 * zr3 + di
-            zcr -= wcr3_0 * a0 + wcr3_1 * a1
-            zci -= wci3_0 * a0 + wci3_1 * a1
+            zcr -= wcr3_0 * c0_3 + wcr3_1h * cd0_3
+            zci -= wci3_0 * c0_3 + wci3_1h * cd0_3
             zcr3 = zcr
             zci3 = zci
-            pr = zcr - wcr3_2 * (a0 + a1) - wcr3_3 * a1
-            pi = zci - wci3_2 * (a0 + a1) - wci3_3 * a1
+            pr = zcr - wcr3_2 * c0_3 - wcr3_23h * cd0_3
+            pi = zci - wci3_2 * c0_3 - wci3_23h * cd0_3
             qq3 = pi * iwd3
             qv3 = pr + s2r3 * qq3
             g0_ = load[k - 1, 4]
@@ -432,24 +451,20 @@ def _propagate_coupled_6_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om
             cd += h15 * qq3 + g15 * qv3
             c1_3 = c
             cd1_3 = cd
-            b1 = h * cd1_0
-            zr0 = zcr0 - wcr0_2 * c1_0 - wcr0_3 * b1
-            zi0 = zci0 - wci0_2 * c1_0 - wci0_3 * b1
+            zr0 = zcr0 - wcr0_2 * c1_0 - wcr0_3h * cd1_0
+            zi0 = zci0 - wci0_2 * c1_0 - wci0_3h * cd1_0
             qq0 = zi0 * iwd0
             qv0 = zr0 + s2r0 * qq0
-            b1 = h * cd1_1
-            zr1 = zcr1 - wcr1_2 * c1_1 - wcr1_3 * b1
-            zi1 = zci1 - wci1_2 * c1_1 - wci1_3 * b1
+            zr1 = zcr1 - wcr1_2 * c1_1 - wcr1_3h * cd1_1
+            zi1 = zci1 - wci1_2 * c1_1 - wci1_3h * cd1_1
             qq1 = zi1 * iwd1
             qv1 = zr1 + s2r1 * qq1
-            b1 = h * cd1_2
-            zr2 = zcr2 - wcr2_2 * c1_2 - wcr2_3 * b1
-            zi2 = zci2 - wci2_2 * c1_2 - wci2_3 * b1
+            zr2 = zcr2 - wcr2_2 * c1_2 - wcr2_3h * cd1_2
+            zi2 = zci2 - wci2_2 * c1_2 - wci2_3h * cd1_2
             qq2 = zi2 * iwd2
             qv2 = zr2 + s2r2 * qq2
-            b1 = h * cd1_3
-            zr3 = zcr3 - wcr3_2 * c1_3 - wcr3_3 * b1
-            zi3 = zci3 - wci3_2 * c1_3 - wci3_3 * b1
+            zr3 = zcr3 - wcr3_2 * c1_3 - wcr3_3h * cd1_3
+            zi3 = zci3 - wci3_2 * c1_3 - wci3_3h * cd1_3
             qq3 = zi3 * iwd3
             qv3 = zr3 + s2r3 * qq3
             b1 = h * 0.0

@@ -150,8 +150,10 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
     # Without coupling, or entry by entry (skipping zero entries) for a design with a non-finite
     # coupling coefficient (masked later); _fused_coupled.propagate_coupled takes the others
     # The coupled branch multiplies by 1 / w_d where the uncoupled one (the paper preset, pinned
-    # bit for bit) divides: the coupled routes' q = Im z / w_d, twice per mode and step on the
-    # step's dependent chain, is a multiplication in all three (the same bits in each)
+    # bit for bit) divides, and takes the Hermite weights of the coupling's rates times h (h w_1,
+    # h w_3, h (w_2 + w_3)) instead of the rates times h on the bending modes: q = Im z / w_d and
+    # h c' sit on the step's dependent chain twice per mode and step; all three coupled routes do
+    # the same operations (the same bits in each)
     m = q0.shape[0]
     n_out = load.shape[0] - 2
     peak = 0.0
@@ -184,19 +186,30 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
             if has_c:
                 for i in range(m):
                     a0 = c0[i]
-                    a1 = h * cd0[i]
-                    zcr[i] -= wcr[n, i, 0] * a0 + wcr[n, i, 1] * a1
-                    zci[i] -= wci[n, i, 0] * a0 + wci[n, i, 1] * a1
-                    pr = zcr[i] - wcr[n, i, 2] * (a0 + a1) - wcr[n, i, 3] * a1
-                    pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
+                    if i < mb:
+                        cd = cd0[i]
+                        zcr[i] -= wcr[n, i, 0] * a0 + (wcr[n, i, 1] * h) * cd
+                        zci[i] -= wci[n, i, 0] * a0 + (wci[n, i, 1] * h) * cd
+                        pr = zcr[i] - wcr[n, i, 2] * a0 - ((wcr[n, i, 2] + wcr[n, i, 3]) * h) * cd
+                        pi = zci[i] - wci[n, i, 2] * a0 - ((wci[n, i, 2] + wci[n, i, 3]) * h) * cd
+                    else:  # an axial mode (zero coupling), as _fused_coupled.propagate_coupled
+                        a1 = h * cd0[i]
+                        zcr[i] -= wcr[n, i, 0] * a0 + wcr[n, i, 1] * a1
+                        zci[i] -= wci[n, i, 0] * a0 + wci[n, i, 1] * a1
+                        pr = zcr[i] - wcr[n, i, 2] * (a0 + a1) - wcr[n, i, 3] * a1
+                        pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
                     qk[i] = pi * (1.0 / wd[n, i])
                     qdk[i] = pr + s2r[n, i] * qk[i]
                 _coupling_at(pc, dpc, gm, k + 1, cm, cdm)
                 _apply1(cm, cdm, qk, qdk, c1, cd1)
                 for i in range(m):
-                    b1 = h * cd1[i]
-                    zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - wcr[n, i, 3] * b1
-                    zi[i] = zci[i] - wci[n, i, 2] * c1[i] - wci[n, i, 3] * b1
+                    if i < mb:
+                        zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - (wcr[n, i, 3] * h) * cd1[i]
+                        zi[i] = zci[i] - wci[n, i, 2] * c1[i] - (wci[n, i, 3] * h) * cd1[i]
+                    else:
+                        b1 = h * cd1[i]
+                        zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - wcr[n, i, 3] * b1
+                        zi[i] = zci[i] - wci[n, i, 2] * c1[i] - wci[n, i, 3] * b1
                     qk[i] = zi[i] * (1.0 / wd[n, i])
                     qdk[i] = zr[i] + s2r[n, i] * qk[i]
                 _apply1(cm, cdm, qk, qdk, c0, cd0)
