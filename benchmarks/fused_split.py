@@ -4,8 +4,9 @@ Run:  python benchmarks/fused_split.py [--repeat 7] [--batch 1000]
 
 Times ``slider_crank_errors`` (what the problems call) on the process CPU clock for the default
 model and the paper preset, and inside each call the compiled kernel alone (``_kernel``, wrapped
-here in a timer); the rest is the numpy set-up (buckling screening and its eigenvalues, the
-per-design axial modes with the slider mass, the modal weights, the array layout) and the masks.
+here in a timer); the rest is the set-up (the per-design axial modes with the slider mass and,
+for the coupled models, the modal weights, each in a compiled pass of its own; numpy's modal
+weights for the uncoupled ones; input checks, the array layout) and the masks.
 Every variant is timed once per round, in turn, and the best round kept (a shared machine's load
 then falls on all alike); compare the ms of one run with each other, not across runs.
 """

@@ -15,6 +15,11 @@ Designs are processed one per loop iteration: the per-design scratch (a few kB: 
 force coefficients and modal states on the internal grid) stays in the first-level cache, and a
 design that diverges under its axial force is rerun alone.
 
+The per-design set-up without a time axis is compiled too where numpy's batched calls on tiny
+matrices cost more than the kernel's use of them: the buckling decision (a Cholesky test inside
+the kernel), the axial modes with the slider mass (:mod:`._fused_linalg`) and, for the coupled
+models, the one-step modal weights (:func:`propagation_arrays`).
+
 Every model option of the simulator is supported (slider ``"elastic"`` or ``"kinematic"``, either
 initial state, with or without geometric stiffness and the rotating-frame term, any number of
 elements and any uniform grid).
@@ -647,8 +652,8 @@ def propagation_arrays(w_all, zeta, h, compiled=False):
 
     ``compiled`` computes them in one compiled pass per design (:func:`_weights_py`) instead of
     numpy's: the same formulas, equal to rounding (numpy's complex products and its BLAS
-    matrix product use fused multiply-adds, the compiled pass does not), about a third of the
-    time at batch 1000. The uncoupled models, whose results are pinned bit for bit (the paper
+    matrix product use fused multiply-adds, the compiled pass does not), in a little over half
+    the time at batch 1000. The uncoupled models, whose results are pinned bit for bit (the paper
     preset), keep numpy's."""
     if compiled and _numba is not None:
         wt = np.ascontiguousarray(w_all.T, dtype=float)
