@@ -4,9 +4,10 @@ Run:  python benchmarks/fused_split.py [--repeat 7] [--batch 1000] [--mechanism 
 
 Times the fused call the problems make (``slider_crank_errors`` or ``four_bar_errors``) on the
 process CPU clock for the default model and the paper preset, and inside each call the compiled
-kernel alone (``_kernel``, wrapped here in a timer); the rest is the numpy set-up and the masks.
-For the slider-crank that set-up is the buckling screening and its eigenvalues, the per-design
-axial modes with the slider mass, the modal weights and the array layout. For the four-bar the
+kernel alone (``_kernel``, wrapped here in a timer); the rest is the set-up and the masks. For the
+slider-crank that set-up is the per-design axial modes with the slider mass and, for the coupled
+models, the modal weights, each in a compiled pass of its own (numpy's modal weights for the
+uncoupled ones), the input checks and the array layout. For the four-bar the
 script also times, inside the call, the modal weights (``propagation_arrays``) and the link
 sections (``link_sections``), and around it ``problem.evaluate`` (pymoo's bookkeeping, the
 constraints and masks on top of the call); what remains of the set-up is the input checks, the

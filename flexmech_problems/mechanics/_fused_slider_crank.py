@@ -15,6 +15,11 @@ Designs are processed one per loop iteration: the per-design scratch (a few kB: 
 force coefficients and modal states on the internal grid) stays in the first-level cache, and a
 design that diverges under its axial force is rerun alone.
 
+The per-design set-up without a time axis is compiled too where numpy's batched calls on tiny
+matrices cost more than the kernel's use of them: the buckling decision (a Cholesky test inside
+the kernel), the axial modes with the slider mass (:mod:`._fused_linalg`) and, for the coupled
+models, the one-step modal weights (:func:`propagation_arrays`).
+
 Every model option of the simulator is supported (slider ``"elastic"`` or ``"kinematic"``, either
 initial state, with or without geometric stiffness and the rotating-frame term, any number of
 elements and any uniform grid).
@@ -30,8 +35,9 @@ from ._fused_coupled import propagate_coupled as _propagate_coupled
 from ._fused_coupled_unrolled import MA as _UNROLLED_MA
 from ._fused_coupled_unrolled import MB as _UNROLLED_MB
 from ._fused_coupled_unrolled import propagate_coupled_6 as _propagate_coupled_6
+from ._fused_linalg import _not_pd, _solve, end_mass_modes
 from ._options import ModelOptions
-from .modal import interval_weights
+from .modal import _HERMITE, _LAGRANGE, interval_weights
 from .sections import rod_section
 from .slider_crank import _prepare, slider_guide_rates
 
@@ -56,58 +62,6 @@ def available() -> bool:
 
 # ---------------------------------------------------------------------------------------------
 # compiled parts (plain Python below, compiled with numba when it is importable)
-
-def _axial_py(c2k, s2k, omega, om2, m_s, l2, l3, lam, rho_a_l, den):  # pragma: no mutate block (numba)
-    # the rod's axial-force coefficients N / (rho A L^2) (constant, linear, quadratic in x / L)
-    # from rigid-body dynamics at one grid node (cos and sin of the crank angle)
-    s3 = -lam * s2k
-    c3 = np.sqrt(1.0 - s3 * s3)
-    w3 = -l2 * omega * c2k / (l3 * c3)
-    al3 = (l2 * om2 * s2k + l3 * w3**2 * s3) / (l3 * c3)
-    a = -l2 * om2 * c2k - l3 * al3 * s3 - l3 * w3**2 * c3
-    a_ax = -l2 * om2 * c2k
-    a_ay = -l2 * om2 * s2k
-    a_t0 = -a_ax * s3 + a_ay * c3
-    a_t1 = al3 * l3
-    a_a0 = a_ax * c3 + a_ay * s3
-    a_a1 = -(w3**2) * l3
-    f_n = rho_a_l * (0.5 * a_t0 + a_t1 / 3.0)
-    f_e = (-m_s * a + f_n * s3) / c3
-    n1 = rho_a_l * a_a0
-    n2 = 0.5 * rho_a_l * a_a1
-    n0 = f_e - n1 - n2
-    return n0 / den, n1 / den, n2 / den
-
-
-def _screen_py(c2, s2, omega, m_s, l2v, l3v, rho_av, rho_alv, g00, wb0sq, ratio, pw):  # pragma: no mutate block (numba)
-    # the rod's axial force from rigid-body dynamics at every node and its buckling quotient,
-    # as mechanics._link.buckling (first mode's Rayleigh quotient; the worst node's coefficients).
-    # The quotients first, in a loop without branches that vectorises (its divisions and square
-    # root are most of the cost), then the worst node and its coefficients again: the same
-    # operations on the same values, so the same bits as one pass that kept them on the way
-    n_nodes = c2.shape[0]
-    om2 = omega**2
-    quo = np.empty(n_nodes)
-    for n in range(l2v.shape[0]):
-        l2, l3, rho_a_l = l2v[n], l3v[n], rho_alv[n]
-        den = rho_av[n] * l3**2
-        lam = l2 / l3
-        for k in range(n_nodes):
-            p0, p1, p2 = _axial(c2[k], s2[k], omega, om2, m_s, l2, l3, lam, rho_a_l, den)
-            quo[k] = (p0 * g00[0] + p1 * g00[1] + p2 * g00[2]) / wb0sq[n]
-        worst = -1
-        qmin = 0.0
-        nan = False
-        for k in range(n_nodes):
-            if quo[k] != quo[k]:
-                nan = True
-            if worst < 0 or quo[k] < qmin:
-                worst = k
-                qmin = quo[k]
-        pw[n, 0], pw[n, 1], pw[n, 2] = _axial(c2[worst], s2[worst], omega, om2, m_s, l2, l3, lam, rho_a_l, den)
-        ratio[n] = np.nan if nan else max(-qmin, 0.0)
-    return 0
-
 
 def _coupling_at_py(pc, dpc, gm, node, cm, cdm):  # pragma: no mutate block (numba)
     # the coupling matrix C = sum_j p_j G_j of one design at a grid node, and its rate: built once
@@ -141,35 +95,6 @@ def _apply1_py(cm, cdm, q, qd, c, cd):  # pragma: no mutate block (numba)
             accd += cdm[a, b] * q[b] + cm[a, b] * qd[b]
         c[a] = acc
         cd[a] = accd
-
-
-def _solve_py(a, b, x):  # pragma: no mutate block (numba)
-    # Gaussian elimination with partial pivoting of one small system (a is overwritten); a
-    # singular or non-finite system gives non-finite x, masked later as in the reference path
-    m = b.shape[0]
-    for i in range(m):
-        x[i] = b[i]
-    for col in range(m):
-        piv = col
-        best = abs(a[col, col])
-        for r in range(col + 1, m):
-            if abs(a[r, col]) > best:
-                best = abs(a[r, col])
-                piv = r
-        if piv != col:
-            for c in range(m):
-                a[col, c], a[piv, c] = a[piv, c], a[col, c]
-            x[col], x[piv] = x[piv], x[col]
-        for r in range(col + 1, m):
-            f = a[r, col] / a[col, col]
-            for c in range(col, m):
-                a[r, c] -= f * a[col, c]
-            x[r] -= f * x[col]
-    for i in range(m - 1, -1, -1):
-        acc = x[i]
-        for c in range(i + 1, m):
-            acc -= a[i, c] * x[c]
-        x[i] = acc / a[i, i]
 
 
 def _start_py(quasi, has_c, load, om2, pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp):  # pragma: no mutate block (numba)
@@ -229,6 +154,11 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
     # the requested outputs and returns the peak |q| over every output (NaN if any is NaN).
     # Without coupling, or entry by entry (skipping zero entries) for a design with a non-finite
     # coupling coefficient (masked later); _fused_coupled.propagate_coupled takes the others
+    # The coupled branch multiplies by 1 / w_d where the uncoupled one (the paper preset, pinned
+    # bit for bit) divides, and takes the Hermite weights of the coupling's rates times h (h w_1,
+    # h w_3, h (w_2 + w_3)) instead of the rates times h on the bending modes: q = Im z / w_d and
+    # h c' sit on the step's dependent chain twice per mode and step; all three coupled routes do
+    # the same operations (the same bits in each)
     m = q0.shape[0]
     n_out = load.shape[0] - 2
     peak = 0.0
@@ -261,20 +191,31 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
             if has_c:
                 for i in range(m):
                     a0 = c0[i]
-                    a1 = h * cd0[i]
-                    zcr[i] -= wcr[n, i, 0] * a0 + wcr[n, i, 1] * a1
-                    zci[i] -= wci[n, i, 0] * a0 + wci[n, i, 1] * a1
-                    pr = zcr[i] - wcr[n, i, 2] * (a0 + a1) - wcr[n, i, 3] * a1
-                    pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
-                    qk[i] = pi / wd[n, i]
+                    if i < mb:
+                        cd = cd0[i]
+                        zcr[i] -= wcr[n, i, 0] * a0 + (wcr[n, i, 1] * h) * cd
+                        zci[i] -= wci[n, i, 0] * a0 + (wci[n, i, 1] * h) * cd
+                        pr = zcr[i] - wcr[n, i, 2] * a0 - ((wcr[n, i, 2] + wcr[n, i, 3]) * h) * cd
+                        pi = zci[i] - wci[n, i, 2] * a0 - ((wci[n, i, 2] + wci[n, i, 3]) * h) * cd
+                    else:  # an axial mode (zero coupling), as _fused_coupled.propagate_coupled
+                        a1 = h * cd0[i]
+                        zcr[i] -= wcr[n, i, 0] * a0 + wcr[n, i, 1] * a1
+                        zci[i] -= wci[n, i, 0] * a0 + wci[n, i, 1] * a1
+                        pr = zcr[i] - wcr[n, i, 2] * (a0 + a1) - wcr[n, i, 3] * a1
+                        pi = zci[i] - wci[n, i, 2] * (a0 + a1) - wci[n, i, 3] * a1
+                    qk[i] = pi * (1.0 / wd[n, i])
                     qdk[i] = pr + s2r[n, i] * qk[i]
                 _coupling_at(pc, dpc, gm, k + 1, cm, cdm)
                 _apply1(cm, cdm, qk, qdk, c1, cd1)
                 for i in range(m):
-                    b1 = h * cd1[i]
-                    zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - wcr[n, i, 3] * b1
-                    zi[i] = zci[i] - wci[n, i, 2] * c1[i] - wci[n, i, 3] * b1
-                    qk[i] = zi[i] / wd[n, i]
+                    if i < mb:
+                        zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - (wcr[n, i, 3] * h) * cd1[i]
+                        zi[i] = zci[i] - wci[n, i, 2] * c1[i] - (wci[n, i, 3] * h) * cd1[i]
+                    else:
+                        b1 = h * cd1[i]
+                        zr[i] = zcr[i] - wcr[n, i, 2] * c1[i] - wcr[n, i, 3] * b1
+                        zi[i] = zci[i] - wci[n, i, 2] * c1[i] - wci[n, i, 3] * b1
+                    qk[i] = zi[i] * (1.0 / wd[n, i])
                     qdk[i] = zr[i] + s2r[n, i] * qk[i]
                 _apply1(cm, cdm, qk, qdk, c0, cd0)
             else:
@@ -299,6 +240,37 @@ def _propagate_py(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc
             o += 1
             nxt += r
     return peak
+
+
+def _buckles_py(pc, g00, wsq, gm, wn, kmat):  # pragma: no mutate block (numba)
+    # mechanics._link.buckling for one design whose axial-force coefficients pc[:, :3] the node
+    # loop has written: whether the modal stiffness diag(omega^2) + sum_j p_j G_j at the instant
+    # of largest compression loses definiteness (a Cholesky test, not eigenvalues; wn the design's
+    # frequencies). That instant is the node loop's: the first node of least quotient
+    # (numerator / wsq), a NaN never but at node 0. A separate function, called only by the
+    # models with geometric stiffness, so that the node loop the paper preset runs is unchanged:
+    # the least numerator gives the least quotient (wsq > 0), and an earlier node can tie with it
+    # only within rounding, where the quotient itself decides
+    nmin = 0.0
+    wk = 0
+    for k in range(pc.shape[0]):
+        num = pc[k, 0] * g00[0] + pc[k, 1] * g00[1] + pc[k, 2] * g00[2]
+        if k == 0 or num < nmin:
+            nmin = num
+            wk = k
+    worst = wk
+    qmin = nmin / wsq
+    for k in range(wk):
+        num = pc[k, 0] * g00[0] + pc[k, 1] * g00[1] + pc[k, 2] * g00[2]
+        if abs(num - nmin) <= 1e-12 * abs(nmin) and num / wsq == qmin:
+            worst = k
+            break
+    mb = kmat.shape[0]
+    for a in range(mb):
+        for b in range(mb):
+            kmat[a, b] = pc[worst, 0] * gm[0, a, b] + pc[worst, 1] * gm[1, a, b] + pc[worst, 2] * gm[2, a, b]
+        kmat[a, a] += wn[a] ** 2
+    return _not_pd(kmat)
 
 
 def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, aload, end_a, mid_a,
@@ -331,6 +303,7 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
     q0 = np.empty(m)
     qd0 = np.empty(m)
     amat = np.empty((m, m))
+    kmat = np.empty((mb, mb))
     rhs = np.empty(m)
     tmp = np.empty(m)
     zr = np.empty(m)
@@ -392,7 +365,7 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
             n0 = f_e - n1 - n2
             kn0[k] = n0
             p0, p1, p2 = n0 / den, n1 / den, n2 / den
-            # buckling quotient as in _screen (which runs first only when the model needs `buckles`)
+            # the first bending mode's buckling quotient (mechanics._link.buckling)
             quo = (p0 * g00[0] + p1 * g00[1] + p2 * g00[2]) / wb0sq[n]
             if quo != quo:
                 qnan = True
@@ -405,6 +378,12 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
             if rotating:
                 pc[k, n_geo] = -(w3**2)
         bratio[n] = np.nan if qnan else max(-qmin, 0.0)
+        if n_geo > 0:
+            buckles[n] = _buckles(pc, g00, wb0sq[n], gm, wv[n], kmat) or bratio[n] >= 1.0
+        # whether a coefficient or a rate is not finite, from the rates alone: every coefficient
+        # enters a rate with weight +-1 / 2h, so a non-finite one makes one non-finite (inf - x,
+        # inf - inf, NaN); d - d is 0 for a finite d and NaN otherwise (no branch in the loop)
+        odd = False
         if has_c:
             # rates as numpy.gradient(edge_order=2) along the grid (mechanics._link.rate)
             for jj in range(ncol):
@@ -412,19 +391,27 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                     for k in range(n_nodes):
                         pc[k, jj] = 0.0
                 for k in range(1, n_nodes - 1):
-                    dpc[k, jj] = (pc[k + 1, jj] - pc[k - 1, jj]) / two_h
-                dpc[0, jj] = -1.5 / h * pc[0, jj] + 2.0 / h * pc[1, jj] + -0.5 / h * pc[2, jj]
-                dpc[n_nodes - 1, jj] = (0.5 / h * pc[n_nodes - 3, jj] + -2.0 / h * pc[n_nodes - 2, jj]
-                                        + 1.5 / h * pc[n_nodes - 1, jj])
+                    d = (pc[k + 1, jj] - pc[k - 1, jj]) / two_h
+                    dpc[k, jj] = d
+                    odd = odd | ((d - d) != 0.0)
+                d = -1.5 / h * pc[0, jj] + 2.0 / h * pc[1, jj] + -0.5 / h * pc[2, jj]
+                dpc[0, jj] = d
+                odd = odd | ((d - d) != 0.0)
+                d = (0.5 / h * pc[n_nodes - 3, jj] + -2.0 / h * pc[n_nodes - 2, jj]
+                     + 1.5 / h * pc[n_nodes - 1, jj])
+                dpc[n_nodes - 1, jj] = d
+                odd = odd | ((d - d) != 0.0)
         for attempt in range(2):
             _start(quasi, has_c, load, om2[n], pc, dpc, gm, mb, h, d0, q0, qd0, amat, rhs, tmp)
             # the coupled step in one function when every coefficient is finite: the same bits as
-            # the entry-by-entry route, which skips zero entries (p * 0 is NaN for p = inf)
-            flat = has_c
-            for k in range(n_nodes if has_c else 0):
-                for jj in range(ncol):
-                    if not (np.isfinite(pc[k, jj]) and np.isfinite(dpc[k, jj])):
-                        flat = False
+            # the entry-by-entry route, which skips zero entries (p * 0 is NaN for p = inf); the
+            # rerun (geometric coefficients zeroed) tests them again
+            flat = has_c and not odd
+            if attempt == 1:
+                for k in range(n_nodes if has_c else 0):
+                    for jj in range(ncol):
+                        if not (np.isfinite(pc[k, jj]) and np.isfinite(dpc[k, jj])):
+                            flat = False
             if flat and mb == _UNROLLED_MB and ma == _UNROLLED_MA:
                 # the default 2 elements: the same step unrolled into scalar locals (same bits)
                 peak = _propagate_coupled_6(n, load, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, pc, dpc, gt, mb,
@@ -509,26 +496,117 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
                 dmax = ad
         dratio[n] = np.nan if dnan else dmax / l3
         finite[n] = ok and nf == 0.0 and np.isfinite(dratio[n])
-        # Eq. 24, as synthesis.error.normalized_rms
-        for j in range(3):
-            if not want[j]:
-                continue
-            if cand:
-                # a series with a NaN belongs to a design masked as not finite: its error is unused
-                hi = ser[j, 0]
-                lo = ser[j, 0]
-                for o in range(1, n_t):
-                    hi = max(hi, ser[j, o])
-                    lo = min(lo, ser[j, o])
-                rng = hi - lo
+        # Eq. 24, as synthesis.error.normalized_rms, the three series in one pass: three
+        # independent sums, each in the reference's order, whose dependent chains overlap
+        if cand:
+            # a series with a NaN belongs to a design masked as not finite: its error is unused
+            hi0 = lo0 = ser[0, 0]
+            hi1 = lo1 = ser[1, 0]
+            hi2 = lo2 = ser[2, 0]
+            for o in range(1, n_t):
+                hi0 = max(hi0, ser[0, o])
+                lo0 = min(lo0, ser[0, o])
+                hi1 = max(hi1, ser[1, o])
+                lo1 = min(lo1, ser[1, o])
+                hi2 = max(hi2, ser[2, o])
+                lo2 = min(lo2, ser[2, o])
+            rg0, rg1, rg2 = hi0 - lo0, hi1 - lo1, hi2 - lo2
+        else:
+            rg0, rg1, rg2 = trange[0], trange[1], trange[2]
+        rg0 = np.nan if rg0 != rg0 else max(rg0, floor[0])
+        rg1 = np.nan if rg1 != rg1 else max(rg1, floor[1])
+        rg2 = np.nan if rg2 != rg2 else max(rg2, floor[2])
+        s0 = 0.0
+        s1 = 0.0
+        s2_ = 0.0
+        for o in range(n_t):
+            d = (ser[0, o] - tgt[0, o]) / rg0
+            s0 += d * d
+            d = (ser[1, o] - tgt[1, o]) / rg1
+            s1 += d * d
+            d = (ser[2, o] - tgt[2, o]) / rg2
+            s2_ += d * d
+        # a column no target asked for holds a value nobody reads
+        err[n, 0] = np.sqrt(s0 / n_t)
+        err[n, 1] = np.sqrt(s1 / n_t)
+        err[n, 2] = np.sqrt(s2_ / n_t)
+    return 0
+
+
+def _cdiv(ar, ai, big_r, rat, scl):  # pragma: no mutate block (numba)
+    # complex division by b as numpy's loops do it (Smith's method, scaled by one reciprocal);
+    # rat and scl depend on b alone (see _cdiv_of), so a run of divisions by one b shares them
+    if big_r:
+        return (ar + ai * rat) * scl, (ai - ar * rat) * scl
+    return (ar * rat + ai) * scl, (ai * rat - ar) * scl
+
+
+def _cdiv_of(br, bi):  # pragma: no mutate block (numba)
+    # the divisor's part of _cdiv: which component is larger, their ratio, the scale
+    if abs(br) >= abs(bi):
+        rat = bi / br
+        return True, rat, 1.0 / (br + bi * rat)
+    rat = br / bi
+    return False, rat, 1.0 / (bi + br * rat)
+
+
+def _weights_py(w, zeta, h, lag, her, er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2):  # pragma: no mutate block (numba)
+    # modal.interval_weights per mode of every design (w (N, m) in rad/s), written in the kernels'
+    # layout: s = -zeta w + i w_d, e = exp(s h), the moments I_p(s h) of modal._moments (forward
+    # recurrence, or the 16-term series below |s h| = 0.5) times h, then their products with the
+    # Lagrange and Hermite bases
+    wfac = np.sqrt(1.0 - zeta * zeta)
+    mr = np.empty(4)
+    mi = np.empty(4)
+    for n in range(w.shape[0]):
+        for i in range(w.shape[1]):
+            om = w[n, i]
+            sr = -zeta * om
+            si = om * wfac
+            xr = sr * h
+            xi = si * h
+            ex = np.exp(xr)
+            e_r = ex * np.cos(xi)
+            e_i = ex * np.sin(xi)
+            if xr * xr + xi * xi < 0.25:  # numpy: abs(x) < 0.5 (they may differ within rounding of 0.5)
+                for p in range(4):
+                    fact = 6.0 if p == 3 else (2.0 if p == 2 else 1.0)
+                    tr = fact / (1.0 if p == 0 else (2.0 if p == 1 else (6.0 if p == 2 else 24.0)))
+                    ti = 0.0
+                    ar, ai = tr, ti
+                    for k in range(1, 16):
+                        pr_ = tr * xr - ti * xi
+                        pi_ = tr * xi + ti * xr
+                        dv = 1.0 / (k + p + 1.0)
+                        tr, ti = pr_ * dv, pi_ * dv
+                        ar, ai = ar + tr, ai + ti
+                    mr[p], mi[p] = ar, ai
             else:
-                rng = trange[j]
-            rng = np.nan if rng != rng else max(rng, floor[j])
-            acc2 = 0.0
-            for o in range(n_t):
-                d = (ser[j, o] - tgt[j, o]) / rng
-                acc2 += d * d
-            err[n, j] = np.sqrt(acc2 / n_t)
+                big_r, rat, scl = _cdiv_of(xr, xi)
+                vr, vi = _cdiv(e_r - 1.0, e_i, big_r, rat, scl)
+                mr[0], mi[0] = vr, vi
+                for p in range(1, 4):
+                    vr, vi = _cdiv(p * vr - 1.0, p * vi, big_r, rat, scl)
+                    mr[p], mi[p] = vr, vi
+            for p in range(4):
+                mr[p] *= h
+                mi[p] *= h
+            for j in range(4):
+                lr = 0.0
+                li = 0.0
+                hr = 0.0
+                hi = 0.0
+                for p in range(4):
+                    lr += mr[p] * lag[j, p]
+                    li += mi[p] * lag[j, p]
+                    hr += mr[p] * her[j, p]
+                    hi += mi[p] * her[j, p]
+                wlr[n, i, j], wli[n, i, j], wcr[n, i, j], wci[n, i, j] = lr, li, hr, hi
+            er[n, i], ei[n, i] = e_r, e_i
+            s2r[n, i] = -zeta * om
+            wd[n, i] = si
+            tz[n, i] = 2 * zeta * om
+            om2[n, i] = om**2
     return 0
 
 
@@ -536,17 +614,18 @@ def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, a
 # trampolines of mutation testing (docs/testing.md); tests compare this path with the numpy one
 if _numba is not None:
     _njit = _numba.njit(cache=True, error_model="numpy")
-    _axial = _numba.njit(cache=True, error_model="numpy", inline="always")(_axial_py)
-    _screen = _njit(_screen_py)
     _slider_rates = _njit(slider_guide_rates)
+    _cdiv = _numba.njit(cache=True, error_model="numpy", inline="always")(_cdiv)
+    _cdiv_of = _numba.njit(cache=True, error_model="numpy", inline="always")(_cdiv_of)
+    _weights = _njit(_weights_py)
     _apply1 = _njit(_apply1_py)
     _coupling_at = _njit(_coupling_at_py)
-    _solve = _njit(_solve_py)
     _start = _njit(_start_py)
     _propagate = _njit(_propagate_py)
+    _buckles = _njit(_buckles_py)
     _kernel = _njit(_kernel_py)
 else:  # pragma: no cover
-    _axial = _screen = _slider_rates = _apply1 = _coupling_at = _solve = _start = _propagate = _kernel = None
+    _slider_rates = _apply1 = _coupling_at = _start = _propagate = _kernel = _weights = _buckles = None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -564,12 +643,25 @@ def coupling_stack(bb, geometric, rotating):
     return np.ascontiguousarray(np.concatenate(mats)) if mats else np.zeros((0, mb, mb))
 
 
-def propagation_arrays(w_all, zeta, h):
+def propagation_arrays(w_all, zeta, h, compiled=False):
     """The exact modal propagation of :func:`~.modal.interval_weights` over a step ``h`` (s) for
     circular frequencies ``w_all`` (m, N) in rad/s, in the fused kernels' layout: eleven
     contiguous arrays, designs first, real and imaginary parts apart (frequencies, the step's
     exponentials, the load weights at the step's ends and centre, ``-zeta w``, the damped
-    frequencies, ``2 zeta w``, ``w^2``)."""
+    frequencies, ``2 zeta w``, ``w^2``).
+
+    ``compiled`` computes them in one compiled pass per design (:func:`_weights_py`) instead of
+    numpy's: the same formulas, equal to rounding (numpy's complex products and its BLAS
+    matrix product use fused multiply-adds, the compiled pass does not), in a little over half
+    the time at batch 1000. The uncoupled models, whose results are pinned bit for bit (the paper
+    preset), keep numpy's."""
+    if compiled and _numba is not None:
+        wt = np.ascontiguousarray(w_all.T, dtype=float)
+        n, m = wt.shape
+        out = [wt] + [np.empty((n, m)) for _ in range(2)] + [np.empty((n, m, 4)) for _ in range(4)] + \
+            [np.empty((n, m)) for _ in range(4)]
+        _weights(wt, float(zeta), float(h), _LAGRANGE, _HERMITE, *out[1:])
+        return tuple(out)
     s, e, wl, wc = interval_weights(w_all, zeta, h)
     c = np.ascontiguousarray
     T = np.transpose
@@ -690,14 +782,12 @@ def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rot
     n = x.shape[0]
     bb = beam.bending_basis(n_el)
     w_b = np.sqrt(bb.eigenvalues[:, None] * (e_mod * inertia / (rho_a * l3**4)))
-    lm = beam.link_matrices(n_el)
     if slider == "elastic":
         mu_s = m_s / rho_a_l
         mu_eff = mu_s / np.sqrt(1.0 - (l2 / l3) ** 2)
-        lam_a, phi_a = beam.axial_modes_with_end_mass(n_el, mu_eff)
-        aload = np.ascontiguousarray(np.einsum("ki,nim->kmn", lm.axial_load, phi_a).transpose(2, 0, 1))
-        end_a = np.ascontiguousarray(phi_a[:, -1, :])
-        mid_a = np.ascontiguousarray((lm.axial_at(0.5) @ phi_a) - 0.5 * phi_a[:, -1, :])
+        # beam.axial_modes_with_end_mass and the modal rows slider_crank takes from it, compiled
+        # per design (numpy's batched LAPACK on 2 x 2 matrices cost more than the kernel's use)
+        lam_a, aload, end_a, mid_a = end_mass_modes(n_el, mu_eff)
         lam_a = lam_a.T
     else:
         ab = beam.axial_basis_fixed(n_el)
@@ -711,21 +801,12 @@ def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rot
 
     g00 = np.ascontiguousarray(bb.geometric[:, 0, 0])
     wb0sq = np.ascontiguousarray(w_b[0] ** 2)
-    if geometric:
-        pw = np.empty((n, 3))  # axial-force coefficients at each design's instant of largest compression
-        _screen(c2, s2, omega, m_s, l2, l3, rho_a, rho_a_l, g00, wb0sq, bratio, pw)
-        # mechanics._link.buckling: the modal stiffness at the worst instant loses definiteness
-        k = np.einsum("nj,jab->nab", pw, bb.geometric)
-        idx = np.arange(bb.geometric.shape[1])
-        k[:, idx, idx] += (w_b**2).T
-        lowest = np.full(n, np.nan)
-        ok = np.isfinite(k).all(axis=(1, 2))
-        lowest[ok] = np.linalg.eigvalsh(k[ok])[:, 0]
-        buckles[:] = (lowest <= 0.0) | (bratio >= 1.0)
+    # the kernel decides buckling itself (its node loop has every node's axial force)
     gm = coupling_stack(bb, geometric, rotating)
     c = np.ascontiguousarray
     _kernel(c2, s2, omega, m_s, grid.h, l2, l3, rho_a, rho_a_l, c(mu_s), c(bb.load), aload, end_a, mid_a,
             c(bb.midpoint), c(bb.shortening), c(bb.slope_half), gm, 3 if geometric else 0, rotating,
             slider == "elastic", init == "quasi-static", c(_D0), buckles,
-            *propagation_arrays(w_all, zeta, grid.h), r, start, n_t, tgt, want, cand, trange, floor,
+            *propagation_arrays(w_all, zeta, grid.h, compiled=gm.shape[0] > 0), r, start, n_t, tgt, want, cand,
+            trange, floor,
             g00, wb0sq, err, dratio, bratio, finite, gone)
