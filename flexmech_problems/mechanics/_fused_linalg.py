@@ -51,6 +51,28 @@ def _solve_py(a, b, x):  # pragma: no mutate block (numba)
         x[i] = acc / a[i, i]
 
 
+def _cholesky_py(a):  # pragma: no mutate block (numba)
+    # the lower Cholesky factor of a small symmetric matrix, in place (its lower triangle; the
+    # upper one is left as it was); whether every pivot was positive. A non-positive pivot does
+    # not stop it: its square root (NaN, or 0.0) carries into the rest of the factor
+    n = a.shape[0]
+    ok = True
+    for j in range(n):
+        d = a[j, j]
+        for p in range(j):
+            d -= a[j, p] * a[j, p]
+        if not d > 0.0:
+            ok = False
+        d = np.sqrt(d)
+        a[j, j] = d
+        for i in range(j + 1, n):
+            s = a[i, j]
+            for p in range(j):
+                s -= a[i, p] * a[j, p]
+            a[i, j] = s / d
+    return ok
+
+
 def _not_pd_py(kmat):  # pragma: no mutate block (numba)
     # whether a small symmetric matrix is not positive definite (Cholesky), NaN-safe: False if
     # any entry is not finite (as eigvalsh on a masked row gives NaN, and NaN <= 0 is False);
@@ -61,20 +83,7 @@ def _not_pd_py(kmat):  # pragma: no mutate block (numba)
         for b in range(mb):
             if not np.isfinite(kmat[a, b]):
                 return False
-    for j in range(mb):
-        d = kmat[j, j]
-        for p in range(j):
-            d -= kmat[j, p] * kmat[j, p]
-        if not d > 0.0:
-            return True
-        d = np.sqrt(d)
-        kmat[j, j] = d
-        for i in range(j + 1, mb):
-            s = kmat[i, j]
-            for p in range(j):
-                s -= kmat[i, p] * kmat[j, p]
-            kmat[i, j] = s / d
-    return False
+    return not _cholesky(kmat)
 
 
 def _jacobi_py(a, v):  # pragma: no mutate block (numba)
@@ -148,18 +157,7 @@ def _end_mass_modes_py(mu, mass, stiff, load, mid, vals, aload, end_a, mid_a):  
             for j in range(n):
                 lo[i, j] = mass[i, j]
         lo[n - 1, n - 1] += mu[d]
-        # Cholesky, lower triangle (M is positive definite for mu >= 0)
-        for j in range(n):
-            s = lo[j, j]
-            for p in range(j):
-                s -= lo[j, p] * lo[j, p]
-            s = np.sqrt(s)
-            lo[j, j] = s
-            for i in range(j + 1, n):
-                t = lo[i, j]
-                for p in range(j):
-                    t -= lo[i, p] * lo[j, p]
-                lo[i, j] = t / s
+        _cholesky(lo)  # M is positive definite for mu >= 0
         # a = L^-1 K (forward substitution on K's columns), then a = L^-1 a^T (a symmetric result)
         for half in range(2):
             for c in range(n):
@@ -214,11 +212,12 @@ def _end_mass_modes_py(mu, mass, stiff, load, mid, vals, aload, end_a, mid_a):  
 if _numba is not None:
     _njit = _numba.njit(cache=True, error_model="numpy")
     _solve = _njit(_solve_py)
+    _cholesky = _njit(_cholesky_py)
     _not_pd = _njit(_not_pd_py)
     _jacobi = _njit(_jacobi_py)
     _end_mass_modes = _njit(_end_mass_modes_py)
 else:  # pragma: no cover
-    _solve = _not_pd = _jacobi = _end_mass_modes = None
+    _solve = _cholesky = _not_pd = _jacobi = _end_mass_modes = None
 
 
 def end_mass_modes(n_elements, mu):
