@@ -275,7 +275,7 @@ def _buckles_py(pc, g00, wsq, gm, wn, kmat):  # pragma: no mutate block (numba)
 
 def _kernel_py(c2, s2, omega, m_s, h, l2v, l3v, rho_av, rho_alv, mu_sv, bload, aload, end_a, mid_a,
                bmid, shorten, slope, gm, n_geo, rotating, elastic, quasi, d0, buckles, wv,
-               er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, r, start, n_t, tgt, want, cand, trange,
+               er, ei, wlr, wli, wcr, wci, s2r, wd, tz, om2, r, start, n_t, tgt, cand, trange,
                floor, g00, wb0sq, err, dratio, bratio, finite, gone):  # pragma: no mutate block (numba)
     n_nodes = c2.shape[0]
     n_des, m = wv.shape
@@ -724,14 +724,12 @@ def slider_crank_errors(X, t, targets, normalization="candidate", **options):
         raise ValueError(f"the fused kernel computes errors of {', '.join(FUSED_KEYS)}; got {bad}")
     n_t = t.size
     tgt = np.zeros((3, n_t))
-    want = np.zeros(3, dtype=np.bool_)
     trange = np.zeros(3)
     floor = np.zeros(3)
     for key in keys:
         j = FUSED_KEYS.index(key)
         g = np.asarray(targets[key], dtype=float).reshape(n_t)
         tgt[j] = g
-        want[j] = True
         trange[j] = g.max() - g.min()
         floor[j] = 1e-12 * max(trange[j], np.finfo(float).tiny)
     sel = grid.output_nodes
@@ -750,7 +748,7 @@ def slider_crank_errors(X, t, targets, normalization="candidate", **options):
         for i in range(0, n, _CHUNK):
             sl = slice(i, min(i + _CHUNK, n))
             _chunk(xs[sl], grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rotating,
-                   r, start, n_t, tgt, want, normalization == "candidate", trange, floor,
+                   r, start, n_t, tgt, normalization == "candidate", trange, floor,
                    err[sl], dratio[sl], bratio[sl], finite[sl], buckles[sl], gone[sl])
 
     # the masks of simulate_slider_crank and finish(), in the same order
@@ -772,7 +770,7 @@ def slider_crank_errors(X, t, targets, normalization="candidate", **options):
 
 
 def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rotating, r, start, n_t,
-           tgt, want, cand, trange, floor, err, dratio, bratio, finite, buckles, gone):
+           tgt, cand, trange, floor, err, dratio, bratio, finite, buckles, gone):
     # per-design quantities without a time axis, as in slider_crank._simulate_chunk
     l2, l3 = x[:, 0] * 1e-3, x[:, 1] * 1e-3
     rho, e_mod = x[:, 2], x[:, 3]
@@ -807,6 +805,6 @@ def _chunk(x, grid, c2, s2, omega, m_s, zeta, n_el, slider, init, geometric, rot
     _kernel(c2, s2, omega, m_s, grid.h, l2, l3, rho_a, rho_a_l, c(mu_s), c(bb.load), aload, end_a, mid_a,
             c(bb.midpoint), c(bb.shortening), c(bb.slope_half), gm, 3 if geometric else 0, rotating,
             slider == "elastic", init == "quasi-static", c(_D0), buckles,
-            *propagation_arrays(w_all, zeta, grid.h, compiled=gm.shape[0] > 0), r, start, n_t, tgt, want, cand,
+            *propagation_arrays(w_all, zeta, grid.h, compiled=gm.shape[0] > 0), r, start, n_t, tgt, cand,
             trange, floor,
             g00, wb0sq, err, dratio, bratio, finite, gone)
