@@ -44,6 +44,7 @@ import numpy as np  # noqa: E402
 import flexmech_problems as fm  # noqa: E402
 from flexmech_problems.mechanics._fused_slider_crank import FUSED_KEYS, slider_crank_errors  # noqa: E402
 from flexmech_problems.synthesis import normalized_rms  # noqa: E402
+from fused import _cpu  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "tests" / "data" / "exudyn_SC1.npz"
@@ -136,20 +137,11 @@ def _cpu_best(fn, repeat):
 
 
 def _cpu_name():
-    """The CPU's model name, and LLVM's name for its generation (``znver5``...): "AMD EPYC" alone
-    covers generations whose speeds differ."""
+    """The CPU's model name (``fused._cpu``), and LLVM's name for its generation (``znver5``...):
+    "AMD EPYC" alone covers generations whose speeds differ."""
     import llvmlite.binding  # numba's; already loaded with it
 
-    name = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    name = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return f"{name} ({llvmlite.binding.get_host_cpu_name()})"
+    return f"{_cpu()} ({llvmlite.binding.get_host_cpu_name()})"
 
 
 def our_side(repeat):

@@ -54,7 +54,8 @@ def fingerprint() -> str:
     s = s @ s.T + 6.0 * np.eye(6)
     m = rng.standard_normal((6, 6))
     m = m @ m.T + 6.0 * np.eye(6)
-    parts += [np.linalg.eigh(s)[0], np.abs(np.linalg.eigh(s)[1]), np.linalg.eigvalsh(s[:4, :4]),
+    vals, vecs = np.linalg.eigh(s)
+    parts += [vals, np.abs(vecs), np.linalg.eigvalsh(s[:4, :4]),
               np.linalg.cholesky(s), np.linalg.solve(s, rng.standard_normal(6)), np.linalg.inv(s),
               scipy.linalg.eigh(s, m, eigvals_only=True)]
     x = rng.uniform(-3.0, 3.0, 4096)
