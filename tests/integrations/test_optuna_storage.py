@@ -121,7 +121,7 @@ def _complete(storage):
 
 def test_a_killed_study_resumes_without_losing_completed_trials(tmp_path, four_bar):
     path = tmp_path / "killed.optuna.log"
-    n_total, batch = 48, 4
+    batch, n_more = 4, 12
     proc = _worker(tmp_path, path, 0, 100_000, batch)  # would run for minutes
     try:
         deadline = time.monotonic() + 90
@@ -146,7 +146,10 @@ def test_a_killed_study_resumes_without_losing_completed_trials(tmp_path, four_b
     study = fo.create_problem_study(four_bar, storage=path, study_name="shared", sampler="tpe", seed=1)
     n_complete = len(study.get_trials(states=(COMPLETE,)))
     assert n_complete == len(before)
-    fo.optimize_batched(study, four_bar, n_total - n_complete, batch)
+    # the total from what the worker finished: an idle fast machine finished 52 trials between
+    # the poll that saw 12 and the kill, past the fixed total of 48 this test once had
+    n_total = n_complete + n_more
+    fo.optimize_batched(study, four_bar, n_more, batch)
 
     after = {t.number: t for t in study.get_trials(states=(COMPLETE,))}
     assert len(after) == n_total
